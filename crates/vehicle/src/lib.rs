@@ -29,6 +29,7 @@ pub mod frames;
 pub mod ground;
 pub mod ground_params;
 pub mod hover;
+pub mod identified;
 pub mod integrate;
 pub mod param_meta;
 pub mod params;

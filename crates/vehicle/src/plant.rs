@@ -77,6 +77,13 @@ pub trait Plant {
     /// NaN entries replaced by a safe idle value; entries beyond `n_inputs` zero).
     fn clamp_input(&self, u: &Input) -> Input;
 
+    /// Transport delay of each actuator input \[s\] (entries `0..n_inputs`): the
+    /// simulator applies input i to the plant `input_delays_s()[i]` after it was
+    /// commanded (an identified model's input delay). None by default.
+    fn input_delays_s(&self) -> [f64; MAX_INPUTS] {
+        [0.0; MAX_INPUTS]
+    }
+
     /// Advance `x` by `dt` \[s\] with `u` held over the step (zero-order hold) in `env`.
     fn step(
         &self,
