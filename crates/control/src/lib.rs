@@ -48,6 +48,7 @@ pub mod takeoff;
 pub mod thrust;
 pub mod trajectory;
 pub mod translation;
+pub mod trc;
 pub mod yaw_path;
 
 pub use cascade::Cascade;

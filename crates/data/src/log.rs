@@ -18,6 +18,9 @@
 //! | `thrust_sp` | collective thrust setpoint (cascade) | N |
 //! | `roll_sp,pitch_sp` | attitude setpoint, Euler ZYX (cascade) | rad |
 //! | `wind_x,wind_y,wind_z` | wind velocity, NED | m/s |
+//! | `vx_sp,vy_sp,vz_sp,yaw_rate_sp` | velocity setpoint, when velocity setpoints are used | m/s, rad/s |
+//! | `p_sp,q_sp,r_sp` | body-rate setpoint, when rate setpoints are used | rad/s |
+//! | `rc_roll_us,rc_pitch_us,rc_throttle_us,rc_yaw_us` | RC channel commands, for a vehicle commanded by RC channels (identified vehicles) | µs |
 //!
 //! The file itself is written and read by [`crate::csv`]; a log's size on disk is
 //! estimated by [`LogLayout::estimated_bytes`].
@@ -86,6 +89,8 @@ pub struct LogLayout {
     pub velocity: bool,
     /// Whether body-rate setpoints are used (`p_sp, q_sp, r_sp`).
     pub rate: bool,
+    /// Whether the vehicle takes RC channel commands (`rc_roll_us` ... `rc_yaw_us`).
+    pub rc: bool,
 }
 
 /// The values of one log row, before they are laid out in column order.
@@ -117,6 +122,8 @@ pub struct LogSample<'a> {
     pub velocity_sp: Option<[f64; 4]>,
     /// Body-rate setpoint (FRD, rad/s), at the rate level.
     pub rate_sp: Option<[f64; 3]>,
+    /// RC channel commands (roll, pitch, throttle, yaw) \[µs\], for an RC-commanded vehicle.
+    pub rc_us: Option<[f64; 4]>,
 }
 
 const STATE: [(&str, &str); 17] = [
@@ -154,6 +161,12 @@ const VELOCITY_SP: [(&str, &str); 4] = [
     ("yaw_rate_sp", "rad/s"),
 ];
 const RATE_SP: [(&str, &str); 3] = [("p_sp", "rad/s"), ("q_sp", "rad/s"), ("r_sp", "rad/s")];
+const RC: [(&str, &str); 4] = [
+    ("rc_roll_us", "us"),
+    ("rc_pitch_us", "us"),
+    ("rc_throttle_us", "us"),
+    ("rc_yaw_us", "us"),
+];
 
 /// `omega_k` (1-based rotor number).
 #[must_use]
@@ -199,6 +212,9 @@ impl LogLayout {
         if self.rate {
             c.extend(RATE_SP.iter().map(spec));
         }
+        if self.rc {
+            c.extend(RC.iter().map(spec));
+        }
         c
     }
 
@@ -228,6 +244,7 @@ impl LogLayout {
             + 3
             + if self.velocity { 4 } else { 0 }
             + if self.rate { 3 } else { 0 }
+            + if self.rc { 4 } else { 0 }
     }
 
     /// Lay `s` out in column order into `row` (cleared first). The rotor slices give
@@ -256,6 +273,9 @@ impl LogLayout {
         if self.rate {
             row.extend_from_slice(&s.rate_sp.unwrap_or([f64::NAN; 3]));
         }
+        if self.rc {
+            row.extend_from_slice(&s.rc_us.unwrap_or([f64::NAN; 4]));
+        }
     }
 
     /// Recognise the layout of a log from its header (reader side): the 17 state
@@ -280,6 +300,7 @@ impl LogLayout {
             position: names.iter().any(|n| n == col::X_SP),
             velocity: names.iter().any(|n| n == "vx_sp"),
             rate: names.iter().any(|n| n == "p_sp"),
+            rc: names.iter().any(|n| n == "rc_roll_us"),
         };
         let want = layout.names();
         for (i, w) in want.iter().enumerate() {
@@ -317,6 +338,7 @@ mod tests {
                 position,
                 velocity: false,
                 rate: false,
+                rc: false,
             };
             let names = l.names();
             assert_eq!(names.len(), l.width());
@@ -328,6 +350,7 @@ mod tests {
             position: true,
             velocity: false,
             rate: false,
+            rc: false,
         };
         let names = l.names();
         assert_eq!(names[17], "omega_1");
@@ -364,6 +387,7 @@ mod tests {
             position: true,
             velocity: true,
             rate: true,
+            rc: false,
         };
         let mut t = l.table();
         let row: Vec<f64> = (0..l.width())
@@ -389,6 +413,7 @@ mod tests {
             position: true,
             velocity: false,
             rate: false,
+            rc: false,
         };
         let omega = [1.0, 2.0, 3.0, 4.0, 99.0];
         let s = LogSample {
@@ -404,6 +429,7 @@ mod tests {
             attitude_sp: Some([14.0, 15.0, 16.0]),
             wind_ned: [17.0, 18.0, 19.0],
             velocity_sp: None,
+            rc_us: None,
             rate_sp: None,
         };
         let mut row = Vec::new();

@@ -83,6 +83,10 @@ fn log_row(row: &mut Vec<f64>, rec: &StepRecord, layout: &LogLayout, controller:
             wind_ned: rec.wind_ned.into(),
             velocity_sp,
             rate_sp,
+            rc_us: layout.rc.then(|| {
+                let u = &rec.omega_cmd_rad_s;
+                [u[0], u[1], u[2], u[3]]
+            }),
         },
         row,
     );
@@ -174,7 +178,15 @@ pub fn run_to_summary<S: LogSink + ?Sized>(
     s: &Scenario,
     sink: &mut S,
 ) -> Result<(Summary, Option<SimError>), SimError> {
-    run_vehicle_to_summary(s, &s.vehicle, sink)
+    match &s.plant {
+        crate::scenario::PlantKind::Rotor => run_vehicle_to_summary(s, &s.vehicle, sink),
+        crate::scenario::PlantKind::Identified(v) => {
+            use rotorlab_vehicle::Plant;
+            let yaw = rotorlab_vehicle::frames::yaw_from_quat(&s.initial.q_ned_from_frd);
+            let x0 = v.rest_state(s.initial.p_ned, yaw, &v.trim_command_us());
+            run_plant_to_summary(s, v.as_ref(), x0, sink)
+        }
+    }
 }
 
 /// [`run_to_summary`] with another vehicle as the plant: the scenario's controller,
@@ -189,9 +201,22 @@ pub fn run_vehicle_to_summary<S: LogSink + ?Sized>(
     plant: &rotorlab_vehicle::VehicleParams,
     sink: &mut S,
 ) -> Result<(Summary, Option<SimError>), SimError> {
-    let mut sim = Simulation::with_plant(s, plant, s.initial)?;
-    let n = plant.n_rotors();
+    run_plant_to_summary(s, plant, s.initial, sink)
+}
+
+/// [`run_to_summary`] on any plant from `initial` (the loop is generic: static dispatch).
+///
+/// # Errors
+/// As [`run_to_summary`].
+pub fn run_plant_to_summary<P: rotorlab_vehicle::Plant, S: LogSink + ?Sized>(
+    s: &Scenario,
+    plant: &P,
+    initial: P::State,
+    sink: &mut S,
+) -> Result<(Summary, Option<SimError>), SimError> {
+    let mut sim = Simulation::with_plant(s, plant, initial)?;
     let layout = log_layout(s);
+    let n = layout.n_rotors;
     let position = layout.position;
     let mut rec = Recorder::new(((1e-3 / s.dt_s).round() as u64).max(1), metric_axes());
     let mut row: Vec<f64> = Vec::with_capacity(layout.width());

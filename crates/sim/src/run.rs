@@ -29,7 +29,7 @@ use crate::fault::{FaultInformed, View, health_at};
 use crate::log::LogLayout;
 use crate::metrics::Crash;
 use crate::scenario::Scenario;
-use crate::sensor::{Sensor, StateSensor};
+use crate::sensor::{DelayLine, Sensor, StateSensor};
 use crate::setpoints::ScheduleRunner;
 
 /// Build the scenario's controller (a fresh one, in its initial state).
@@ -95,11 +95,13 @@ pub fn make_sensor(s: &Scenario) -> Box<dyn Sensor> {
 #[must_use]
 pub fn log_layout(s: &Scenario) -> LogLayout {
     let levels = s.levels();
+    let rc = s.plant.identified().is_some();
     LogLayout {
-        n_rotors: s.vehicle.n_rotors(),
+        n_rotors: if rc { 0 } else { s.vehicle.n_rotors() },
         position: s.has_position_controller(),
         velocity: levels.contains(&rotorlab_control::Level::Velocity),
         rate: levels.contains(&rotorlab_control::Level::Rate),
+        rc,
     }
 }
 
@@ -107,6 +109,20 @@ pub fn log_layout(s: &Scenario) -> LogLayout {
 #[must_use]
 pub fn log_columns(s: &Scenario) -> Vec<String> {
     log_layout(s).names()
+}
+
+/// One delay line per input of `plant` when any input is delayed (delays rounded to
+/// whole steps of `dt_s`), else `None`.
+fn input_delay_lines<P: Plant>(plant: &P, dt_s: f64) -> Option<Vec<DelayLine<f64>>> {
+    let d = plant.input_delays_s();
+    if d.iter().all(|x| *x <= 0.0) || dt_s.is_nan() || dt_s <= 0.0 {
+        return None;
+    }
+    Some(
+        d.iter()
+            .map(|x| DelayLine::new((x / dt_s).round().max(0.0) as usize))
+            .collect(),
+    )
 }
 
 /// What one step saw, before the state was advanced.
@@ -156,6 +172,8 @@ pub struct Simulation<'a, P: Plant = VehicleParams> {
     /// Rotor health acting now, and the degraded plant flown while it is not healthy.
     health: RotorHealth,
     faulted: Option<P>,
+    /// Transport delays of the plant's inputs ([`Plant::input_delays_s`]), if any.
+    input_delay: Option<Vec<DelayLine<f64>>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -219,6 +237,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
             failsafe: None,
             health: RotorHealth::default(),
             faulted: None,
+            input_delay: input_delay_lines(plant, scenario.dt_s),
         })
     }
 
@@ -396,14 +415,22 @@ impl<'a, P: Plant> Simulation<'a, P> {
         let Some(p) = &self.pending else {
             return Err(self.no_pending());
         };
-        let plant = self.active_plant();
+        // Borrow the fields apart (the delay lines are advanced below).
+        let plant: &P = self.faulted.as_ref().unwrap_or(self.plant);
         let n = plant.n_inputs();
         let mut u: Input = [0.0; MAX_INPUTS];
         u[..n].copy_from_slice(&command.omega_rad_s[..n]);
         let u = plant.clamp_input(&u);
         let s = self.scenario;
         let t = self.time();
-        let (next, contact) = plant.step_contact(&self.state, &u, &p.env, s.dt_s, s.integrator);
+        let mut applied = u;
+        if let Some(lines) = self.input_delay.as_mut() {
+            for (a, line) in applied.iter_mut().zip(lines.iter_mut()) {
+                *a = line.push(*a);
+            }
+        }
+        let (next, contact) =
+            plant.step_contact(&self.state, &applied, &p.env, s.dt_s, s.integrator);
         if let Some(field) = self.plant.first_non_finite(&next) {
             return Err(SimError::NonFinite {
                 t: t + s.dt_s,
@@ -442,6 +469,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
     }
 
     /// The plant flown now: the scenario's, or its degraded copy while a fault acts.
+    #[inline]
     fn active_plant(&self) -> &P {
         self.faulted.as_ref().unwrap_or(self.plant)
     }

@@ -11,12 +11,14 @@
 //!
 //! Built in: `cascade` (the PX4-style cascade, [`cascade`]), `open_loop`
 //! (replay of a rotor-speed table, [`open_loop`]), and the seed 002 attitude laws
-//! `attitude_pid` and `feedback_linearisation` and seed 000's `pd_position` ([`euler`]).
+//! `attitude_pid` and `feedback_linearisation` and seed 000's `pd_position` ([`euler`]),
+//! and seed 001's `trc` for identified vehicles ([`trc`]).
 
 pub mod cascade;
 pub mod cascade_check;
 pub mod euler;
 pub mod open_loop;
+pub mod trc;
 
 use std::fmt::Debug;
 use std::path::Path;
@@ -38,6 +40,10 @@ pub struct ControllerContext<'a> {
     pub base_dir: &'a Path,
     /// The vehicle starts at rest on the ground (landed).
     pub starts_on_ground: bool,
+    /// The identified vehicle flown, when the plant is one (`vehicle` is then its
+    /// airframe); its channels' stick mappings are what an RC-commanding controller
+    /// inverts.
+    pub identified: Option<&'a rotorlab_vehicle::identified::IdentifiedVehicle>,
 }
 
 /// A validated controller configuration, ready to build controllers.
@@ -55,6 +61,12 @@ pub trait ControllerConfig: Debug + Send + Sync {
     /// entries at other levels are refused when it is built); none by default.
     fn levels(&self) -> &'static [Level] {
         &[]
+    }
+
+    /// Whether the controller commands RC channels in µs (an identified vehicle's
+    /// inputs) rather than rotor speeds.
+    fn commands_rc(&self) -> bool {
+        false
     }
 
     /// Whether the controller reports cascade telemetry (`thrust_sp, roll_sp,
@@ -115,6 +127,7 @@ impl Registry {
                 &euler::AttitudePidKind,
                 &euler::FeedbackLinKind,
                 &euler::PdPositionKind,
+                &trc::TrcKind,
             ],
         }
     }
@@ -216,6 +229,7 @@ pub fn check_vehicle_controller_defaults(vehicle: &VehicleParams, g_m_s2: f64) -
         dt_s: f64::NAN,
         base_dir: Path::new("."),
         starts_on_ground: false,
+        identified: None,
     };
     match cascade::CascadeKind.configure(&ctx, &toml::Table::new()) {
         Ok(_) => Vec::new(),

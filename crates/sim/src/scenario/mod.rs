@@ -8,11 +8,13 @@
 mod faults;
 pub mod file;
 mod levels;
+mod plant_kind;
 mod problems;
 mod sensor_build;
 mod setpoint_build;
 mod warnings;
 
+pub use plant_kind::{PlantKind, mixer_config, resolve_plant, resolve_vehicle};
 pub use warnings::PLAUSIBLE_WIND_MAX_M_S;
 
 pub(crate) use problems::Problems;
@@ -20,12 +22,12 @@ pub(crate) use problems::Problems;
 pub use crate::controllers::cascade::{load_gains_file, parse_gains_file};
 pub use crate::controllers::merge_tables;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use std::sync::Arc;
 
-use nalgebra::{SMatrix, Vector3};
-use rotorlab_control::{Level, MixerConfig};
+use nalgebra::Vector3;
+use rotorlab_control::Level;
 use rotorlab_vehicle::frames::quat_from_euler_zyx;
 use rotorlab_vehicle::wind::{DrydenParams, WindComponent, WindProfile};
 use rotorlab_vehicle::{Integrator, MAX_ROTORS, State, VehicleParams};
@@ -61,8 +63,10 @@ pub struct Scenario {
     pub name: String,
     /// Where it was loaded from (for messages).
     pub source_name: String,
-    /// The vehicle.
+    /// The rotor vehicle flown, or the airframe of an identified vehicle.
     pub vehicle: VehicleParams,
+    /// The plant flown: the rotor vehicle, or an identified closed-loop vehicle.
+    pub plant: PlantKind,
     /// Physics step \[s\].
     pub dt_s: f64,
     /// Integration method.
@@ -100,49 +104,6 @@ pub struct Scenario {
     pub failsafe: Option<crate::failsafe::Failsafe>,
 }
 
-/// Resolve a vehicle reference: a built-in name, else a file path relative to `base_dir`.
-pub fn resolve_vehicle(reference: &str, base_dir: &Path) -> Result<VehicleParams, SimError> {
-    if let Some(text) = rotorlab_vehicle::builtin::text(reference) {
-        return Ok(VehicleParams::from_toml_str(
-            &format!("vehicles/{reference}.toml"),
-            text,
-        )?);
-    }
-    let path = if Path::new(reference).is_absolute() {
-        PathBuf::from(reference)
-    } else {
-        base_dir.join(reference)
-    };
-    let text = crate::input::read_text(&path).map_err(|e| match e {
-        SimError::Io { path, message } => SimError::Io {
-            path,
-            message: format!(
-                "vehicle `{}` is not a built-in ({}) and the file cannot be read: {message}",
-                rotorlab_vehicle::toml_de::one_line(reference),
-                rotorlab_vehicle::builtin::names().join(", ")
-            ),
-        },
-        other => other,
-    })?;
-    Ok(VehicleParams::from_toml_str(
-        &path.display().to_string(),
-        &text,
-    )?)
-}
-
-/// The mixer data the controller needs, from the vehicle's allocation.
-#[must_use]
-pub fn mixer_config(vehicle: &VehicleParams) -> MixerConfig {
-    let e = vehicle.allocation().control();
-    let (lo, hi) = vehicle.omega_limits_rad_s();
-    MixerConfig {
-        effectiveness: SMatrix::from_fn(|r, c| e[(r, c)]),
-        n: vehicle.n_rotors(),
-        omega_min_rad_s: lo,
-        omega_max_rad_s: hi,
-    }
-}
-
 impl Scenario {
     /// Load a scenario file from disk.
     pub fn load(path: &Path) -> Result<Self, SimError> {
@@ -154,7 +115,7 @@ impl Scenario {
     /// Parse and validate scenario text; relative paths resolve against `base_dir`.
     pub fn from_toml_str(source_name: &str, text: &str, base_dir: &Path) -> Result<Self, SimError> {
         let file: ScenarioFile = rotorlab_vehicle::toml_de::from_str(source_name, text)?;
-        let vehicle = resolve_vehicle(&file.vehicle, base_dir).map_err(|e| match e {
+        let (vehicle, plant) = resolve_plant(&file.vehicle, base_dir).map_err(|e| match e {
             // A missing vehicle file is a problem of the scenario: name the scenario.
             SimError::Io { message, .. } => SimError::Invalid {
                 source_name: source_name.to_string(),
@@ -162,7 +123,8 @@ impl Scenario {
             },
             other => other,
         })?;
-        Self::build(file, vehicle, source_name, base_dir)
+        let registry = crate::controllers::Registry::builtin();
+        Self::build_with_plant(&registry, file, vehicle, plant, source_name, base_dir)
     }
 
     /// Validate a parsed scenario against its vehicle with the built-in controller kinds.
@@ -189,8 +151,8 @@ impl Scenario {
         base_dir: &Path,
     ) -> Result<Self, SimError> {
         let file: ScenarioFile = rotorlab_vehicle::toml_de::from_str(source_name, text)?;
-        let vehicle = resolve_vehicle(&file.vehicle, base_dir)?;
-        Self::build_with(registry, file, vehicle, source_name, base_dir)
+        let (vehicle, plant) = resolve_plant(&file.vehicle, base_dir)?;
+        Self::build_with_plant(registry, file, vehicle, plant, source_name, base_dir)
     }
 
     /// Validate a parsed scenario against its vehicle; `registry` knows the controller kinds.
@@ -198,6 +160,26 @@ impl Scenario {
         registry: &crate::controllers::Registry,
         file: ScenarioFile,
         vehicle: VehicleParams,
+        source_name: &str,
+        base_dir: &Path,
+    ) -> Result<Self, SimError> {
+        Self::build_with_plant(
+            registry,
+            file,
+            vehicle,
+            PlantKind::Rotor,
+            source_name,
+            base_dir,
+        )
+    }
+
+    /// [`Scenario::build_with`] for any plant kind (`vehicle`: the airframe of an
+    /// identified vehicle).
+    pub fn build_with_plant(
+        registry: &crate::controllers::Registry,
+        file: ScenarioFile,
+        vehicle: VehicleParams,
+        plant: PlantKind,
         source_name: &str,
         base_dir: &Path,
     ) -> Result<Self, SimError> {
@@ -483,6 +465,7 @@ impl Scenario {
             dt_s: if dt_ok { dt } else { f64::NAN },
             base_dir,
             starts_on_ground: !airborne && v0 == nalgebra::Vector3::zeros(),
+            identified: plant.identified(),
         };
         let controller = match registry.configure(&ctx, &file.controller) {
             Ok(c) => Some(c),
@@ -495,6 +478,13 @@ impl Scenario {
                 None
             }
         };
+        let plant_warnings = plant_kind::check(
+            &plant,
+            &file,
+            controller.as_ref().map(|c| c.commands_rc()),
+            dt,
+            &mut p,
+        );
         let failsafe = file
             .failsafe
             .as_ref()
@@ -541,10 +531,12 @@ impl Scenario {
         let n_steps = ((file.duration_s / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
         let mut warnings = warnings::warnings(&file);
         warnings.extend(controller.warnings());
+        warnings.extend(plant_warnings);
         Ok(Self {
             name: file.name,
             source_name: source_name.to_string(),
             vehicle,
+            plant,
             dt_s: dt,
             integrator: file.integration.method,
             n_steps,

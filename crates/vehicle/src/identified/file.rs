@@ -4,6 +4,7 @@
 //! ```toml
 //! kind = "identified"
 //! name = "iris-plus-identified"
+//! airframe = "iris-plus"         # the rotor vehicle the models were identified on
 //! [channel.pitch]
 //! model = "iris-plus-long"      # a built-in model, or a path relative to this file
 //! attitude_state = "theta"      # state label of the tilt angle [rad]
@@ -83,6 +84,7 @@ pub fn builtin_model_text(name: &str) -> Option<&'static str> {
 struct RawFile {
     kind: String,
     name: String,
+    airframe: String,
     #[serde(default)]
     description: String,
     #[serde(default)]
@@ -194,7 +196,9 @@ impl IdentifiedVehicle {
         for rc in raw.channel.values() {
             sources.extend(rc.sources.iter().cloned());
         }
-        Ok(Self::new(raw.name, raw.description, sources, channels))
+        let mut v = Self::new(raw.name, raw.description, sources, channels);
+        v.airframe = raw.airframe;
+        Ok(v)
     }
 }
 

@@ -79,6 +79,8 @@ pub struct IdentifiedState {
 #[derive(Debug, Clone, PartialEq)]
 pub struct IdentifiedVehicle {
     name: String,
+    /// The rotor vehicle the models were identified on (a built-in name or a path).
+    airframe: String,
     description: String,
     sources: Vec<String>,
     channels: [Channel; 4],
@@ -95,6 +97,7 @@ impl IdentifiedVehicle {
     ) -> Self {
         Self {
             name,
+            airframe: String::new(),
             description,
             sources,
             channels,
@@ -105,6 +108,14 @@ impl IdentifiedVehicle {
     #[must_use]
     pub fn vehicle_name(&self) -> &str {
         &self.name
+    }
+
+    /// The rotor vehicle the channel models were identified on (a built-in name or a
+    /// path relative to the vehicle file): its airframe data (contact points, mass)
+    /// is what a scenario checks the start against.
+    #[must_use]
+    pub fn airframe(&self) -> &str {
+        &self.airframe
     }
 
     /// Free-text description from the file.
