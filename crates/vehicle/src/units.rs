@@ -4,6 +4,7 @@
 
 /// Suffix → unit, longest suffixes first so `_kg_m2` wins over `_m2`.
 const SUFFIXES: &[(&str, &str)] = &[
+    ("_nm_s_per_rad", "N·m·s/rad"),
     ("_nm_per_rad2_s2", "N·m/(rad/s)²"),
     ("_n_per_rad2_s2", "N/(rad/s)²"),
     ("_n_per_m2_s2", "N/(m/s)²"),
@@ -53,6 +54,7 @@ mod tests {
             Some("N/(rad/s)²")
         );
         assert_eq!(unit_of_key("rotor[0].position_m[2]"), Some("m"));
+        assert_eq!(unit_of_key("friction.yaw_nm_s_per_rad"), Some("N·m·s/rad"));
         assert_eq!(unit_of_key("name"), None);
     }
 }
