@@ -11,6 +11,8 @@
 //! air-relative velocity, optional rotor aerodynamics ([`aero`]: rotor drag, blade
 //! flapping, translational lift, a thrust cap, ground effect), gravity, a ground plane, wind (constant, steps/ramps,
 //! gusts, Dryden turbulence) and fixed-step integrators (RK4, semi-implicit Euler).
+//! The same vehicle also flies on the 3-DOF gimbal testbed of seed 002 §3.3
+//! ([`testbed`], another [`Plant`]).
 //!
 //! Pure computation: no file, network or clock I/O; random generators are
 //! passed in by the caller.
@@ -36,6 +38,7 @@ mod params_rotor;
 pub mod plant;
 pub mod rotor;
 pub mod state;
+pub mod testbed;
 pub mod toml_de;
 pub mod units;
 pub mod wind;
@@ -50,6 +53,7 @@ pub use params::VehicleParams;
 pub use plant::{Plant, Truth};
 pub use rotor::{CommandMap, Rotor, Spin};
 pub use state::State;
+pub use testbed::{GimbalTestbed, TestbedState};
 
 /// Largest number of rotors a vehicle may have (octocopter). Fixed-size arrays
 /// of this length keep the dynamics step free of heap allocation.
