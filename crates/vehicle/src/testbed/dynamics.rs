@@ -41,7 +41,8 @@ pub struct Jacobians {
     pub d_theta: [Matrix3<f64>; 3],
 }
 
-/// The Jacobians at roll `phi`, pitch `theta` \[rad\] (module docs).
+/// The Jacobians at roll `phi`, pitch `theta` \[rad\]: `W_C` is the matrix of seed 002
+/// eq. 3.16, `W_B` the columns of `ω_BN` in B (eq. 3.13), `W_A` eq. 3.12.
 #[must_use]
 pub fn jacobians(phi: f64, theta: f64) -> Jacobians {
     let (sf, cf) = phi.sin_cos();

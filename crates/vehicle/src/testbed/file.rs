@@ -49,7 +49,8 @@ pub const TESTBED_FORMAT: &str = "rotorlab-testbed-1";
 /// The value of the required `kind` key of a gimbal testbed file.
 pub const GIMBAL_TESTBED_KIND: &str = "gimbal_testbed";
 
-/// A whole testbed file as written.
+/// A whole testbed file as written: a rotor vehicle on the seed 002 §3.3 gimbal,
+/// ring data for eq. 3.8.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TestbedFile {
@@ -101,7 +102,8 @@ pub struct BeamFile {
     pub inertia_coeff: f64,
 }
 
-/// Viscous friction of the three bearings, `Q_i = −b_i q̇_i`.
+/// Viscous friction of the three bearings, `Q_i = −b_i q̇_i` (an addition to seed
+/// 002 eq. 3.21, which has none).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionFile {

@@ -25,7 +25,9 @@ use crate::dynamics::{Environment, derivative};
 use crate::frames::quat_from_euler_zyx;
 use crate::{MAX_ROTORS, State};
 
-/// Time derivative of a [`TestbedState`].
+/// Time derivative of a [`TestbedState`]: `q̈` from seed 002 eq. 3.21 (re-derived,
+/// [`super::dynamics`]), `ω̇` the motor lag `(ω_cmd − ω)/τ` (seed
+/// `000_0c5d9b5842edcee3.txt` Equation 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TestbedDerivative {
     /// `q̇ = (φ̇, θ̇, ψ̇)` \[rad/s\].
@@ -52,8 +54,9 @@ pub(crate) fn vehicle_state(x: &TestbedState) -> State {
 impl GimbalTestbed {
     /// Torque on the vehicle C in FRD \[N·m\] and the rotor accelerations
     /// \[rad/s²\] at `x` under clamped rotor commands `omega_cmd` \[rad/s\]: the
-    /// rotor vehicle's torque with its gyroscopic terms and `env.m_ext_frd`
-    /// (module docs), no ground plane.
+    /// rotor vehicle's torque (seed 002 eq. 2.12–2.16) with its gyroscopic terms
+    /// (eq. 2.19) and `env.m_ext_frd`, as `τ = J ω̇ + ω × J ω` of the vehicle's own
+    /// derivative (module docs); no ground plane.
     #[must_use]
     pub fn body_torque_frd(
         &self,
@@ -73,7 +76,9 @@ impl GimbalTestbed {
         (tau, d.domega)
     }
 
-    /// Generalised forces `Q = W_Cᵀ τ_frd − b ⊙ q̇` \[N·m\] at `x` (module docs).
+    /// Generalised forces `Q = W_Cᵀ τ_frd − b ⊙ q̇` \[N·m\] at `x`: the right-hand
+    /// side of seed 002 eq. 3.21 by virtual work (the thesis puts `τ` itself there)
+    /// plus viscous bearing friction (module docs).
     #[must_use]
     pub fn generalised_forces(
         &self,

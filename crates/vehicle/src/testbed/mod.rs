@@ -12,7 +12,7 @@
 //! - [`forces`]: `Q` from the vehicle's rotor torques (its own rotor, allocation and
 //!   motor-lag model) and viscous bearing friction;
 //! - [`plant`]: the [`crate::Plant`] implementation (RK4 / semi-implicit Euler);
-//! - [`file`]: the testbed file (`kind = "gimbal_testbed"`).
+//! - [`file`](mod@file): the testbed file (`kind = "gimbal_testbed"`).
 //!
 //! The built-in testbed files are [`BUILTIN_TESTBEDS`] ([`GimbalTestbed::builtin`]);
 //! they are not in [`crate::builtin::BUILTIN`], which lists rotor vehicles only.

@@ -59,7 +59,8 @@ fn plus_tangent(x: &TestbedState, dx: &[f64], n: usize) -> TestbedState {
 
 impl GimbalTestbed {
     /// Advance `x` by `dt` \[s\] under rotor-speed commands `u` \[rad/s\] (held,
-    /// clamped to the rotor limits) in `env` (module docs).
+    /// clamped to the rotor limits) in `env`: seed 002 eq. 3.21 (re-derived) and the
+    /// motor lag integrated by `integrator` (module docs).
     #[must_use]
     pub fn step_state(
         &self,

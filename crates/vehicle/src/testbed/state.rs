@@ -34,7 +34,7 @@ pub struct TestbedState {
     pub omega_rad_s: [f64; MAX_ROTORS],
 }
 
-/// The six gimbal labels of the flat layout.
+/// The six gimbal labels of the flat layout: seed 002's φ, θ, ψ (eq. 3.11) and rates.
 pub const GIMBAL_LABELS: [&str; 6] = ["phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"];
 
 impl TestbedState {
