@@ -142,7 +142,10 @@ impl PartInertias {
     /// eq. 3.20).
     #[must_use]
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-        let j = jacobians(q.x, q.y);
+        self.mass_matrix_at(&jacobians(q.x, q.y))
+    }
+
+    fn mass_matrix_at(&self, j: &Jacobians) -> Matrix3<f64> {
         self.parts()
             .iter()
             .zip(j.w.iter())
@@ -154,7 +157,10 @@ impl PartInertias {
     /// the non-`q̈` terms of seed 002 eq. 3.23, 3.25, 3.27, corrected).
     #[must_use]
     pub fn coriolis(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>) -> Vector3<f64> {
-        let j = jacobians(q.x, q.y);
+        self.coriolis_at(&jacobians(q.x, q.y), q_dot)
+    }
+
+    fn coriolis_at(&self, j: &Jacobians, q_dot: &Vector3<f64>) -> Vector3<f64> {
         let mut c = Vector3::zeros();
         for (k, i) in self.parts().iter().enumerate() {
             let om = j.w[k] * q_dot;
@@ -182,8 +188,19 @@ impl PartInertias {
         q_dot: &Vector3<f64>,
         gen_force: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let m = self.mass_matrix(q);
-        let rhs = gen_force - self.coriolis(q, q_dot);
+        self.accelerations_at(&jacobians(q.x, q.y), q_dot, gen_force)
+    }
+
+    /// [`PartInertias::accelerations`] with the Jacobians at `q` already evaluated.
+    #[must_use]
+    pub fn accelerations_at(
+        &self,
+        j: &Jacobians,
+        q_dot: &Vector3<f64>,
+        gen_force: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let m = self.mass_matrix_at(j);
+        let rhs = gen_force - self.coriolis_at(j, q_dot);
         match m.cholesky() {
             Some(ch) => ch.solve(&rhs),
             None => Vector3::repeat(f64::NAN),

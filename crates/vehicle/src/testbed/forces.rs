@@ -19,7 +19,7 @@
 use nalgebra::Vector3;
 
 use super::GimbalTestbed;
-use super::dynamics::{generalised_force, jacobians};
+use super::dynamics::{Jacobians, jacobians};
 use super::state::TestbedState;
 use crate::dynamics::{Environment, derivative};
 use crate::frames::quat_from_euler_zyx;
@@ -40,13 +40,12 @@ pub struct TestbedDerivative {
 
 /// The rigid-body vehicle state that C is at: centre at rest at the origin,
 /// attitude `Rz(ψ)Ry(θ)Rx(φ)` (ZYX Euler = the gimbal angles), body rates `W_C q̇`.
-pub(crate) fn vehicle_state(x: &TestbedState) -> State {
-    let q = x.q();
+fn vehicle_state(x: &TestbedState, j: &Jacobians) -> State {
     State {
         p_ned: Vector3::zeros(),
         v_ned: Vector3::zeros(),
-        q_ned_from_frd: quat_from_euler_zyx(q.x, q.y, q.z),
-        w_frd: jacobians(q.x, q.y).w[2] * x.q_dot(),
+        q_ned_from_frd: quat_from_euler_zyx(x.phi_c, x.theta_b, x.psi_a),
+        w_frd: j.w[2] * x.q_dot(),
         omega_rad_s: x.omega_rad_s,
     }
 }
@@ -64,15 +63,25 @@ impl GimbalTestbed {
         omega_cmd: &[f64; MAX_ROTORS],
         env: &Environment,
     ) -> (Vector3<f64>, [f64; MAX_ROTORS]) {
-        let s = vehicle_state(x);
+        self.body_torque_at(x, &jacobians(x.phi_c, x.theta_b), omega_cmd, env)
+    }
+
+    fn body_torque_at(
+        &self,
+        x: &TestbedState,
+        j: &Jacobians,
+        omega_cmd: &[f64; MAX_ROTORS],
+        env: &Environment,
+    ) -> (Vector3<f64>, [f64; MAX_ROTORS]) {
+        let s = vehicle_state(x, j);
         let env = Environment {
             ground_z_ned: None,
             f_ext_ned: Vector3::zeros(),
             ..*env
         };
         let d = derivative(&self.vehicle, &s, omega_cmd, &env);
-        let j = self.vehicle.inertia_kg_m2();
-        let tau = j * d.dw_frd + s.w_frd.cross(&(j * s.w_frd));
+        let inertia = self.vehicle.inertia_kg_m2();
+        let tau = inertia * d.dw_frd + s.w_frd.cross(&(inertia * s.w_frd));
         (tau, d.domega)
     }
 
@@ -86,9 +95,19 @@ impl GimbalTestbed {
         omega_cmd: &[f64; MAX_ROTORS],
         env: &Environment,
     ) -> (Vector3<f64>, [f64; MAX_ROTORS]) {
-        let (tau, domega) = self.body_torque_frd(x, omega_cmd, env);
+        self.generalised_forces_at(x, &jacobians(x.phi_c, x.theta_b), omega_cmd, env)
+    }
+
+    fn generalised_forces_at(
+        &self,
+        x: &TestbedState,
+        j: &Jacobians,
+        omega_cmd: &[f64; MAX_ROTORS],
+        env: &Environment,
+    ) -> (Vector3<f64>, [f64; MAX_ROTORS]) {
+        let (tau, domega) = self.body_torque_at(x, j, omega_cmd, env);
         let q_force =
-            generalised_force(&x.q(), &tau) - self.friction_nm_s_per_rad.component_mul(&x.q_dot());
+            j.w[2].transpose() * tau - self.friction_nm_s_per_rad.component_mul(&x.q_dot());
         (q_force, domega)
     }
 
@@ -101,12 +120,12 @@ impl GimbalTestbed {
         omega_cmd: &[f64; MAX_ROTORS],
         env: &Environment,
     ) -> TestbedDerivative {
-        let (q_force, domega) = self.generalised_forces(x, omega_cmd, env);
-        let q = x.q();
+        let j = jacobians(x.phi_c, x.theta_b);
+        let (q_force, domega) = self.generalised_forces_at(x, &j, omega_cmd, env);
         let dq = x.q_dot();
         TestbedDerivative {
             dq,
-            ddq: self.inertias.accelerations(&q, &dq, &q_force),
+            ddq: self.inertias.accelerations_at(&j, &dq, &q_force),
             domega,
         }
     }
