@@ -162,3 +162,89 @@ fn unknown_builtin_testbed_lists_the_names() {
     let s = GimbalTestbed::builtin("nope").unwrap_err().to_string();
     assert!(s.contains("nope") && s.contains("iris-plus-testbed"), "{s}");
 }
+
+/// The shipped file with the value of its `n`-th `key = number` line replaced.
+fn with_number(n: usize, v: f64) -> String {
+    let lit = if v.is_nan() {
+        "nan".to_string()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v:e}")
+    };
+    let mut seen = 0;
+    SHIPPED
+        .lines()
+        .map(|l| {
+            let numeric = l
+                .split_once(" = ")
+                .is_some_and(|(_, r)| r.parse::<f64>().is_ok());
+            if numeric {
+                seen += 1;
+                if seen == n + 1 {
+                    let key = l.split_once(" = ").map(|(k, _)| k).unwrap_or_default();
+                    return format!("{key} = {lit}\n");
+                }
+            }
+            format!("{l}\n")
+        })
+        .collect()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+    /// Any number of the shipped file replaced by any float (NaN, ±inf, huge,
+    /// denormal): the loader never panics, an error is one line naming the file,
+    /// and a testbed it accepts has a finite derivative at a tilted, turning state.
+    #[test]
+    fn mutated_numbers_are_accepted_or_one_line_errors(
+        n in 0usize..9,
+        v in proptest::num::f64::ANY,
+    ) {
+        match GimbalTestbed::from_toml_str("fuzz.toml", &with_number(n, v)) {
+            Ok(t) => {
+                let x = rotorlab_vehicle::TestbedState {
+                    phi_c: 0.3,
+                    theta_b: -0.2,
+                    psi_a_dot: 0.5,
+                    ..Default::default()
+                };
+                let d = t.derivative(
+                    &x,
+                    &[0.0; rotorlab_vehicle::MAX_ROTORS],
+                    &rotorlab_vehicle::Environment::default(),
+                );
+                proptest::prop_assert!(d.ddq.iter().all(|a| a.is_finite()), "{:?}", d.ddq);
+            }
+            Err(e) => {
+                let s = e.to_string();
+                proptest::prop_assert!(s.starts_with("fuzz.toml") && !s.contains('\n'), "{}", s);
+            }
+        }
+    }
+
+    /// Deleting any line of the shipped file never panics; errors stay one line.
+    #[test]
+    fn deleted_lines_are_one_line_errors(line in 0usize..60) {
+        let text: String = SHIPPED
+            .lines()
+            .enumerate()
+            .filter(|(i, _)| *i != line)
+            .map(|(_, l)| format!("{l}\n"))
+            .collect();
+        if let Err(e) = GimbalTestbed::from_toml_str("fuzz.toml", &text) {
+            proptest::prop_assert!(!e.to_string().contains('\n'));
+        }
+    }
+}
+
+/// The mutation helper reaches the nine numeric lines of the shipped file (three
+/// pivot entries are one array line, so: 2 + 2 + 2 + 3 friction = 9).
+#[test]
+fn mutation_helper_reaches_every_number() {
+    for n in 0..9 {
+        assert_ne!(with_number(n, 12345.0), format!("{SHIPPED}"), "line {n}");
+        assert!(with_number(n, 12345.0).contains("= 1.2345e4"), "line {n}");
+    }
+    assert!(!with_number(9, 12345.0).contains("1.2345e4"));
+}
