@@ -250,3 +250,30 @@ fn rotor_health_and_limits_come_from_the_vehicle() {
     assert_eq!(c[2], 141.79, "NaN is idle");
     assert_eq!(c[3], 0.0, "an exact 0 stops the rotor");
 }
+
+/// `state_from_attitude` inverts `truth` for the attitude and body rates: from the
+/// truth of a state (|θ| < 90°, ψ in (−π, π]) it returns that state (tolerance
+/// 1e-9); at θ = 90° it declines (W_C singular).
+#[test]
+fn state_from_attitude_inverts_truth() {
+    let t = tb();
+    let x = state(
+        [-0.7, 1.2, -2.9],
+        [0.4, -1.1, 0.6],
+        &[300.0, 310.0, 320.0, 330.0],
+    );
+    let tr = t.truth(&x);
+    let back = t
+        .state_from_attitude(&tr.q_ned_from_frd, &tr.w_frd, &tr.omega_rad_s[..4])
+        .unwrap();
+    let (a, b) = (x.to_vec(4), back.to_vec(4));
+    for (u, v) in a.iter().zip(&b) {
+        assert!((u - v).abs() < 1e-9, "{a:?} vs {b:?}");
+    }
+    let locked =
+        rotorlab_vehicle::frames::quat_from_euler_zyx(0.0, std::f64::consts::FRAC_PI_2, 0.0);
+    assert!(
+        t.state_from_attitude(&locked, &Vector3::zeros(), &[])
+            .is_none()
+    );
+}

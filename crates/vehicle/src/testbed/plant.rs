@@ -58,6 +58,45 @@ fn plus_tangent(x: &TestbedState, dx: &[f64], n: usize) -> TestbedState {
 }
 
 impl GimbalTestbed {
+    /// The gimbal state at which the vehicle C has attitude `q_ned_from_frd` and FRD
+    /// body rates `w_frd` \[rad/s\], rotors at `omega_rad_s` \[rad/s\]: the angles are
+    /// its ZYX Euler angles (`frames::euler_zyx_from_quat`, seed 002 eq. 3.11), the
+    /// rates `q̇ = W_C⁻¹ w_frd` (eq. 3.16). `None` at gimbal lock (|cos θ| < 1e-9),
+    /// where `W_C` is singular. The inverse of [`Plant::truth`] for the attitude.
+    #[must_use]
+    pub fn state_from_attitude(
+        &self,
+        q_ned_from_frd: &nalgebra::UnitQuaternion<f64>,
+        w_frd: &Vector3<f64>,
+        omega_rad_s: &[f64],
+    ) -> Option<TestbedState> {
+        let (phi, theta, psi) = crate::frames::euler_zyx_from_quat(q_ned_from_frd);
+        let (sf, cf) = phi.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        if ct.abs() < 1e-9 {
+            return None;
+        }
+        // W_C⁻¹ = [1, sφ tθ, cφ tθ; 0, cφ, −sφ; 0, sφ/cθ, cφ/cθ] (ZYX Euler rates).
+        let psi_dot = (sf * w_frd.y + cf * w_frd.z) / ct;
+        let mut x = TestbedState {
+            phi_c: phi,
+            theta_b: theta,
+            psi_a: psi,
+            phi_c_dot: w_frd.x + st * psi_dot,
+            theta_b_dot: cf * w_frd.y - sf * w_frd.z,
+            psi_a_dot: psi_dot,
+            ..TestbedState::default()
+        };
+        for (o, v) in x
+            .omega_rad_s
+            .iter_mut()
+            .zip(omega_rad_s.iter().take(self.vehicle.n_rotors()))
+        {
+            *o = *v;
+        }
+        Some(x)
+    }
+
     /// Advance `x` by `dt` \[s\] under rotor-speed commands `u` \[rad/s\] (held,
     /// clamped to the rotor limits) in `env`: seed 002 eq. 3.21 (re-derived) and the
     /// motor lag integrated by `integrator` (module docs).
