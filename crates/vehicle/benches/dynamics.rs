@@ -100,3 +100,22 @@ fn semi_implicit_euler_step(b: Bencher) {
         )
     });
 }
+
+/// One RK4 step of the IRIS+ on the seed 002 gimbal testbed (`vehicles/iris-plus-testbed.toml`)
+/// from a tilted, turning state.
+#[divan::bench]
+fn testbed_rk4_step(b: Bencher) {
+    use rotorlab_vehicle::{GimbalTestbed, Plant, TestbedState};
+    let t = GimbalTestbed::builtin("iris-plus-testbed").unwrap();
+    let (_, s, cmd, env) = setup();
+    let x = TestbedState {
+        phi_c: 0.05,
+        theta_b: -0.03,
+        psi_a: 0.3,
+        phi_c_dot: 0.1,
+        theta_b_dot: -0.2,
+        psi_a_dot: 0.05,
+        omega_rad_s: s.omega_rad_s,
+    };
+    b.bench_local(|| t.step(black_box(&x), &cmd, &env, 1e-3, Integrator::Rk4));
+}
