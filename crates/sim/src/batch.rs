@@ -186,6 +186,19 @@ pub fn run_to_summary<S: LogSink + ?Sized>(
             let x0 = v.rest_state(s.initial.p_ned, yaw, &v.trim_command_us());
             run_plant_to_summary(s, v.as_ref(), x0, sink)
         }
+        crate::scenario::PlantKind::Testbed(t) => {
+            let i = &s.initial;
+            let x0 = t
+                .state_from_attitude(&i.q_ned_from_frd, &i.w_frd, &i.omega_rad_s)
+                .ok_or_else(|| SimError::Invalid {
+                    source_name: s.source_name.clone(),
+                    problems: vec![
+                        "initial.euler_deg: the testbed's inner ring cannot start at ±90° pitch"
+                            .into(),
+                    ],
+                })?;
+            run_plant_to_summary(s, t.as_ref(), x0, sink)
+        }
     }
 }
 

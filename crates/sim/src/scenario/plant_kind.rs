@@ -13,8 +13,10 @@ use std::sync::Arc;
 
 use nalgebra::SMatrix;
 use rotorlab_control::MixerConfig;
-use rotorlab_vehicle::VehicleParams;
 use rotorlab_vehicle::identified::{IdentifiedVehicle, builtin_identified_text, vehicle_kind};
+use rotorlab_vehicle::testbed::BUILTIN_TESTBEDS;
+use rotorlab_vehicle::testbed::file::GIMBAL_TESTBED_KIND;
+use rotorlab_vehicle::{GimbalTestbed, VehicleParams};
 
 use super::problems::Problems;
 use crate::error::SimError;
@@ -27,6 +29,9 @@ pub enum PlantKind {
     Rotor,
     /// An identified closed-loop vehicle commanded by RC channels.
     Identified(Arc<IdentifiedVehicle>),
+    /// The rotor vehicle on the 3-DOF gimbal testbed of seed 002 §3.3 (translation
+    /// locked; `Scenario::vehicle` is the vehicle in the gimbal).
+    Testbed(Arc<GimbalTestbed>),
 }
 
 impl PlantKind {
@@ -35,7 +40,7 @@ impl PlantKind {
     pub fn identified(&self) -> Option<&IdentifiedVehicle> {
         match self {
             Self::Identified(v) => Some(v),
-            Self::Rotor => None,
+            Self::Rotor | Self::Testbed(_) => None,
         }
     }
 
@@ -43,7 +48,7 @@ impl PlantKind {
     #[must_use]
     pub fn inputs_described(&self) -> &'static str {
         match self {
-            Self::Rotor => "rotor speeds",
+            Self::Rotor | Self::Testbed(_) => "rotor speeds",
             Self::Identified(_) => "RC channel commands (µs)",
         }
     }
@@ -100,6 +105,10 @@ pub fn resolve_plant(
     reference: &str,
     base_dir: &Path,
 ) -> Result<(VehicleParams, PlantKind), SimError> {
+    if BUILTIN_TESTBEDS.iter().any(|(n, _)| *n == reference) {
+        let t = GimbalTestbed::builtin(reference)?;
+        return Ok((t.vehicle().clone(), PlantKind::Testbed(Arc::new(t))));
+    }
     let (source, text, dir) = if let Some(t) = builtin_identified_text(reference) {
         (format!("vehicles/{reference}.toml"), t.to_string(), None)
     } else if rotorlab_vehicle::builtin::text(reference).is_some() {
@@ -116,6 +125,10 @@ pub fn resolve_plant(
         let dir = path.parent().map(Path::to_path_buf);
         (path.display().to_string(), text, dir)
     };
+    if vehicle_kind(&text).as_deref() == Some(GIMBAL_TESTBED_KIND) {
+        let t = GimbalTestbed::from_toml_str(&source, &text)?;
+        return Ok((t.vehicle().clone(), PlantKind::Testbed(Arc::new(t))));
+    }
     if vehicle_kind(&text).as_deref() != Some("identified") {
         return Ok((
             VehicleParams::from_toml_str(&source, &text)?,
@@ -155,14 +168,14 @@ pub(crate) fn check(
 ) -> Vec<String> {
     let mut warnings = Vec::new();
     let v = match (plant, controller_rc) {
-        (PlantKind::Rotor, Some(true)) => {
+        (PlantKind::Rotor | PlantKind::Testbed(_), Some(true)) => {
             p.add(
                 "controller.kind",
                 "this controller commands RC channels, but the vehicle takes rotor speeds: fly it on an identified vehicle (e.g. iris-plus-identified)",
             );
             return warnings;
         }
-        (PlantKind::Rotor, _) => return warnings,
+        (PlantKind::Rotor | PlantKind::Testbed(_), _) => return warnings,
         (PlantKind::Identified(v), rc) => {
             if rc == Some(false) {
                 p.add(
