@@ -28,6 +28,7 @@
 
 pub mod attitude_loop;
 pub mod cascade;
+pub mod dyninv_hold;
 pub mod error;
 pub mod euler_attitude;
 pub mod euler_kinematics;
@@ -36,6 +37,7 @@ pub mod gains;
 pub mod gains_file;
 pub mod gains_flight;
 pub mod gains_meta;
+pub mod heading_frame;
 pub mod interface;
 pub mod lowpass;
 pub mod lqr_attitude;

@@ -30,6 +30,7 @@ use nalgebra::Vector3;
 
 use crate::MAX_ROTORS;
 use crate::error::ControlError;
+use crate::heading_frame::{CommandFilter, hf_from_ned, ned_from_hf, yaw_of};
 use crate::interface::{Controller, Level, Measurement, Reference, RotorCommand, Telemetry};
 
 /// The ground station's inverse of the autopilot's stick mapping for one RC channel
@@ -107,11 +108,10 @@ pub struct TrcGains {
 pub struct Trc {
     gains: TrcGains,
     sticks: [StickInverse; 4],
-    /// Filtered commands u_cmd, v_cmd, w_cmd \[m/s\] (heading frame, w down).
-    cmd: Vector3<f64>,
+    /// Command filter of u, v, w \[m/s\] (heading frame, w down).
+    filter: CommandFilter,
     int_u: f64,
     int_v: f64,
-    started: bool,
     last: Telemetry,
 }
 
@@ -167,10 +167,9 @@ impl Trc {
         Ok(Self {
             gains,
             sticks,
-            cmd: Vector3::zeros(),
+            filter: CommandFilter::new(gains.tau_s),
             int_u: 0.0,
             int_v: 0.0,
-            started: false,
             last: Telemetry::unavailable(0.0),
         })
     }
@@ -186,25 +185,11 @@ impl Trc {
         dt_s: f64,
     ) -> [f64; 4] {
         let g = self.gains;
-        let (s, c) = yaw.sin_cos();
-        let meas = Vector3::new(
-            c * v_ned.x + s * v_ned.y,
-            -s * v_ned.x + c * v_ned.y,
-            v_ned.z,
-        );
-        if !self.started {
-            // Start the filter where the vehicle is: no feed-forward kick at t = 0.
-            self.cmd = meas;
-            self.started = true;
-        }
-        // Command filter, exact discretisation of 1/(τs + 1) over the step.
-        let a = (-dt_s / g.tau_s).exp();
-        let next = input_hf + (self.cmd - input_hf) * a;
-        let cmd_dot = (input_hf - self.cmd) / g.tau_s;
-        self.cmd = next;
-        let du = self.cmd.x - meas.x;
-        let dv = self.cmd.y - meas.y;
-        let dw = self.cmd.z - meas.z;
+        let meas = hf_from_ned(&v_ned, yaw);
+        let (cmd, cmd_dot) = self.filter.step(input_hf, meas, dt_s);
+        let du = cmd.x - meas.x;
+        let dv = cmd.y - meas.y;
+        let dw = cmd.z - meas.z;
         let theta = -(g.units_per_rad_pitch * cmd_dot.x + g.kp_long * du + g.ki_long * self.int_u)
             / g.g_m_s2;
         let phi =
@@ -221,11 +206,7 @@ impl Trc {
         if !roll_sat {
             self.int_v += dv * dt_s;
         }
-        self.last.v_sp_ned = Vector3::new(
-            c * self.cmd.x - s * self.cmd.y,
-            s * self.cmd.x + c * self.cmd.y,
-            self.cmd.z,
-        );
+        self.last.v_sp_ned = ned_from_hf(&cmd, yaw);
         [roll_pwm, pitch_pwm, thr_pwm, yaw_pwm]
     }
 }
@@ -257,15 +238,8 @@ impl Controller for TrcController {
                 level: reference.level().as_str(),
             });
         };
-        let q = meas.q_ned_from_frd;
-        // Heading of the FRD x axis in NED (ZYX yaw).
-        let yaw = (2.0 * (q.w * q.k + q.i * q.j)).atan2(1.0 - 2.0 * (q.j * q.j + q.k * q.k));
-        let (s, c) = yaw.sin_cos();
-        let input_hf = Vector3::new(
-            c * v.v_ned.x + s * v.v_ned.y,
-            -s * v.v_ned.x + c * v.v_ned.y,
-            v.v_ned.z,
-        );
+        let yaw = yaw_of(&meas.q_ned_from_frd);
+        let input_hf = hf_from_ned(&v.v_ned, yaw);
         let pwm = self
             .trc
             .step(input_hf, v.yaw_rate, meas.v_ned, yaw, self.dt_s);
@@ -287,10 +261,9 @@ impl Controller for TrcController {
     }
 
     fn reset(&mut self) {
-        self.trc.cmd = Vector3::zeros();
+        self.trc.filter.reset();
         self.trc.int_u = 0.0;
         self.trc.int_v = 0.0;
-        self.trc.started = false;
         self.trc.last = Telemetry::unavailable(0.0);
     }
 }
