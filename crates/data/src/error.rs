@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-/// Errors of tables, CSV files, input files and outputs.
+/// Errors of tables, CSV files, ULog flight logs, input files and outputs.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[non_exhaustive]
 pub enum DataError {
@@ -26,6 +26,23 @@ pub enum DataError {
         /// What is wrong.
         message: String,
     },
+    /// A ULog flight log is malformed: the byte offset of the message (from the start
+    /// of the file) and its type name the place.
+    #[error("{file}: byte {offset}: {message_type}: {reason}")]
+    Ulog {
+        /// The file, or `ulog` for bytes that came from elsewhere (one line).
+        file: String,
+        /// Byte offset of the message's header in the file.
+        offset: u64,
+        /// What was being read: `file header` or `message 'D' (data)`, ...
+        message_type: String,
+        /// What is wrong (one line).
+        reason: String,
+    },
+    /// A ULog topic, field or value asked of a log or given to the writer does not
+    /// exist or does not fit.
+    #[error("ulog: {0}")]
+    UlogUsage(String),
     /// The same column name appears twice in a table.
     #[error("table has column `{column}` twice")]
     DuplicateColumn {

@@ -1,7 +1,7 @@
 //! Reading input files safely: only regular files, and only up to a size limit, so a
 //! path like `/dev/zero` or a FIFO gives a clear error instead of exhausting memory or
 //! blocking. Every loader of rotorlab (vehicle, scenario, model, gains, CSV) reads
-//! through [`read_text`].
+//! through [`read_text`]; binary flight logs (ULog) through [`read_bytes_limited`].
 
 use std::io::Read;
 use std::path::Path;
@@ -26,6 +26,25 @@ pub fn read_text(path: &Path) -> Result<String, DataError> {
 /// # Errors
 /// As [`read_text`].
 pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, DataError> {
+    let bytes = read_bytes_limited(path, limit)?;
+    String::from_utf8(bytes).map_err(|e| {
+        DataError::io(
+            path,
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
+/// Read a binary file (a ULog flight log) of at most `limit` bytes, with the same
+/// checks as [`read_text`]: regular files only, the size checked before and while
+/// reading; errors name the path.
+///
+/// # Errors
+/// [`DataError::Io`]: missing, not a regular file, too large or unreadable.
+pub fn read_bytes_limited(path: &Path, limit: u64) -> Result<Vec<u8>, DataError> {
     let err = |message: String| DataError::io(path, message);
     // `metadata` follows symlinks: a link to a regular file is read, a link to a
     // device is refused like the device.
@@ -48,12 +67,7 @@ pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, DataError> {
             "file grew beyond the {limit}-byte limit while reading"
         )));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        err(format!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ))
-    })
+    Ok(bytes)
 }
 
 #[cfg(test)]
