@@ -9,6 +9,7 @@
 //!   column, and a streaming writer whose bytes equal Rust's shortest
 //!   round-trip formatting of each number;
 //! * [`input`]: reading input files safely (regular files only, size cap);
+//! * [`ulog`]: PX4 ULog flight logs, read into tables and written from rows;
 //! * [`shape`]: serde arrays of an exact declared shape (longer arrays are errors);
 //! * [`params`]: parameter metadata tables (key, unit, range, default, source, PX4
 //!   parameter) and the docs generated from them;
@@ -28,6 +29,7 @@ pub mod params;
 pub mod shape;
 pub mod table;
 pub mod text;
+pub mod ulog;
 
 pub use error::DataError;
 pub use table::Table;
