@@ -124,8 +124,9 @@ enum Item {
 /// The file has: the header (version 1, `start_timestamp_us`); a flag bits message
 /// with no flag set; one format per topic name; the info messages; the parameters;
 /// one subscription per topic (message ids 0, 1, ... in the order added); then all
-/// data messages and logged strings sorted by timestamp (stable: equal timestamps
-/// keep the order they were given in).
+/// data messages (without trailing padding fields, as PX4 logs them) and logged
+/// strings sorted by timestamp (stable: equal timestamps keep the order they were
+/// given in).
 #[derive(Debug, Clone)]
 pub struct UlogWriter {
     start_timestamp_us: u64,
@@ -232,7 +233,8 @@ impl UlogWriter {
                 values.len()
             )));
         }
-        let mut bytes = vec![0u8; def.layout.size];
+        // Trailing padding is not written, as PX4 does (and pyulog expects).
+        let mut bytes = vec![0u8; def.layout.min_size];
         bytes[..8].copy_from_slice(&timestamp_us.to_le_bytes());
         let mut one = Vec::with_capacity(8);
         for (l, v) in leaves.iter().zip(values) {
