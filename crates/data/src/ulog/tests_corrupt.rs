@@ -281,3 +281,54 @@ proptest! {
         }
     }
 }
+
+/// The fuzz seeds (`fuzz/seeds/ulog_reader/`) are valid logs: they read without a
+/// warning, and the hand-made one holds one message of every type (values as
+/// written by the script that made it, and as pyulog's `ulog_info` lists them).
+#[test]
+fn fuzz_seeds_read_cleanly() {
+    let dir =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/ulog_reader");
+    let log = Ulog::read(&dir.join("writer-four-topics.ulg")).unwrap();
+    assert!(log.warnings().is_empty(), "{:?}", log.warnings());
+    assert_eq!(log.topics().len(), 4);
+    let log = Ulog::read(&dir.join("nested-every-message.ulg")).unwrap();
+    assert!(log.warnings().is_empty(), "{:?}", log.warnings());
+    assert_eq!(log.info_text("sys_name"), Some("PX4"));
+    assert_eq!(
+        log.multi_info()["boot_console_output"],
+        [UlogValue::Text("boot done!".into())]
+    );
+    let q = &log.default_parameters()[0];
+    assert_eq!(
+        (q.name.as_str(), q.system_default, q.config_default),
+        ("SYS_AUTOSTART", true, true)
+    );
+    assert_eq!(log.parameter("MC_ROLLRATE_P"), Some(f64::from(0.15f32)));
+    let c = &log.changed_parameters()[0];
+    assert_eq!(
+        (c.timestamp_us, c.value.as_f64()),
+        (2_000, Some(f64::from(0.2f32)))
+    );
+    assert_eq!(
+        log.dropouts(),
+        [Dropout {
+            timestamp_us: 2_000,
+            duration_ms: 30
+        }]
+    );
+    assert_eq!(log.sync_count(), 1);
+    let m = log.messages();
+    assert_eq!(
+        (m[0].level, m[0].tag, m[0].text.as_str()),
+        (LogLevel::Info, None, "[commander] Takeoff detected")
+    );
+    assert_eq!(
+        (m[1].level, m[1].tag, m[1].timestamp_us),
+        (LogLevel::Warning, Some(7), 2_100)
+    );
+    assert_eq!(
+        log.table("esc_status", 0).unwrap().row(0).unwrap()[2],
+        1200.0
+    );
+}
