@@ -369,6 +369,14 @@ pub(crate) fn parse(file: &str, bytes: &[u8]) -> Result<Ulog, DataError> {
             next(&mut seg, &mut pos, &segs);
             continue;
         };
+        if h == [0, 0, 0] && bytes[pos..end].iter().all(|b| *b == 0) {
+            st.warn(format!(
+                "byte {pos}: the rest of the log ({} bytes) is zeros; ignored",
+                end - pos
+            ));
+            next(&mut seg, &mut pos, &segs);
+            continue;
+        }
         let size = usize::from(u16::from_le_bytes([h[0], h[1]]));
         let t = h[2];
         let body_end = pos + 3 + size;

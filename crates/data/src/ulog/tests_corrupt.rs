@@ -208,6 +208,13 @@ fn unknown_types_are_skipped_and_a_cut_end_is_a_warning() {
             ),
         ]
     );
+    let mut zeros = f[..complete].to_vec();
+    zeros.extend([0u8; 4096]);
+    let log = Ulog::from_bytes(&zeros).unwrap();
+    assert_eq!(
+        log.warnings()[1],
+        format!("byte {complete}: the rest of the log (4096 bytes) is zeros; ignored")
+    );
     let log = Ulog::from_bytes(&f[..complete + 2]).unwrap();
     assert_eq!(
         log.warnings()[1],
