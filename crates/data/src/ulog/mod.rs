@@ -31,7 +31,7 @@ mod tests_real;
 #[cfg(test)]
 mod tests_round_trip;
 
-pub use format::{BaseType, FieldDef, FieldType, Format};
+pub use format::BaseType;
 pub use layout::MAX_MESSAGE_BYTES;
 pub use model::{
     DefaultParameter, Dropout, FlagBits, LogLevel, LogMessage, ParameterChange, Topic, TopicField,
