@@ -12,7 +12,7 @@
 //! Built in: `cascade` (the PX4-style cascade, [`cascade`]), `open_loop`
 //! (replay of a rotor-speed table, [`open_loop`]), and the seed 002 attitude laws
 //! `attitude_pid` and `feedback_linearisation` and seed 000's `pd_position` ([`euler`]),
-//! and seed 001's `trc` for identified vehicles ([`trc`]).
+//! and seed 001's `trc` and `dynamic_inversion` for identified vehicles ([`trc`]).
 
 pub mod cascade;
 pub mod cascade_check;
@@ -128,6 +128,7 @@ impl Registry {
                 &euler::FeedbackLinKind,
                 &euler::PdPositionKind,
                 &trc::TrcKind,
+                &trc::DynInvKind,
             ],
         }
     }

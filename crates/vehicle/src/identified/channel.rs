@@ -24,6 +24,7 @@ pub struct Channel {
     rate_row: Option<[f64; MAX_CHANNEL_STATES]>,
     delay_s: f64,
     stick: StickMap,
+    max_angle_rad: Option<f64>,
 }
 
 /// What a channel reads from its model (checked when a channel is built).
@@ -134,7 +135,20 @@ impl Channel {
             rate_row,
             delay_s,
             stick,
+            max_angle_rad: None,
         })
+    }
+
+    /// The attitude the autopilot commands at full stick \[rad\] (its angle limit,
+    /// ArduCopter's `ANGLE_MAX`; seed 001 Table 4.2 θ_max, φ_max), if given.
+    #[must_use]
+    pub fn max_angle_rad(&self) -> Option<f64> {
+        self.max_angle_rad
+    }
+
+    /// Set the angle at full stick \[rad\].
+    pub fn set_max_angle_rad(&mut self, a: f64) {
+        self.max_angle_rad = Some(a);
     }
 
     /// Name of the channel's model.

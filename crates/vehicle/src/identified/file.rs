@@ -14,6 +14,7 @@
 //! pwm_bias_us = 1508
 //! deadband_us = 30
 //! full_scale = 478              # model input at full stick
+//! max_angle_deg = 30             # the autopilot's angle at full stick (ANGLE_MAX)
 //! # map = "offset"             # instead: model input = PWM − pwm_bias_us (direct throttle)
 //! ```
 //!
@@ -105,6 +106,7 @@ struct RawChannel {
     #[serde(default)]
     deadband_us: f64,
     full_scale: Option<f64>,
+    max_angle_deg: Option<f64>,
     #[serde(default)]
     map: StickKind,
     #[serde(default)]
@@ -298,5 +300,23 @@ fn build_channel(
         velocity_output: v,
         rate_output: r,
     };
-    Channel::new(&rc.model, &ss, roles, stick).map_err(|e| vec![("model".into(), e)])
+    let mut channel =
+        Channel::new(&rc.model, &ss, roles, stick).map_err(|e| vec![("model".into(), e)])?;
+    match (rc.max_angle_deg, att) {
+        (Some(_), false) => {
+            return Err(vec![(
+                "max_angle_deg".into(),
+                "only the roll and pitch channels command an angle".into(),
+            )]);
+        }
+        (Some(a), true) if !(a.is_finite() && a > 0.0 && a < 90.0) => {
+            return Err(vec![(
+                "max_angle_deg".into(),
+                format!("must be in (0, 90) deg, got {a}"),
+            )]);
+        }
+        (Some(a), true) => channel.set_max_angle_rad(a.to_radians()),
+        _ => {}
+    }
+    Ok(channel)
 }
