@@ -81,6 +81,12 @@ impl Dispersion {
         }
     }
 
+    /// Whether the vehicle's own parameters (mass, inertia, thrust coefficients) are dispersed.
+    #[must_use]
+    pub fn disperses_vehicle(&self) -> bool {
+        self.mass_sigma > 0.0 || self.inertia_sigma > 0.0 || self.thrust_coeff_sigma > 0.0
+    }
+
     /// Whether anything is drawn.
     #[must_use]
     pub fn is_active(&self) -> bool {

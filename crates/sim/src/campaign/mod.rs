@@ -55,8 +55,9 @@ pub const MAX_CELLS: usize = 10_000;
 pub struct Cell {
     /// The nominal scenario (its seed replaced per run).
     pub scenario: Scenario,
-    /// The vehicle file the scenario flies, dispersed per run.
-    pub vehicle_file: VehicleFile,
+    /// The rotor-vehicle file the scenario flies, dispersed per run (`None` for an
+    /// identified vehicle or a testbed, whose parameters are not dispersed).
+    pub vehicle_file: Option<VehicleFile>,
     /// Name of the vehicle's source (for messages).
     pub vehicle_source: String,
     /// Label of the controller (`[[controller]] label`, or `scenario` for the
@@ -275,6 +276,13 @@ impl Campaign {
                         continue;
                     }
                 };
+                if vfile.is_none() && dispersion.disperses_vehicle() {
+                    p.push(format!(
+                        "scenarios[{si}]{vlabel}: dispersion: mass, inertia and thrust-coefficient dispersions need a rotor vehicle; `{}` is an identified vehicle or a testbed",
+                        vref.reference()
+                    ));
+                    continue;
+                }
                 push_hashed(&mut hashed, &vtext);
                 let controllers: Vec<(String, String, Option<&toml::Table>)> =
                     if f.controllers.is_empty() {
@@ -315,9 +323,23 @@ impl Campaign {
                                 source_name: sname.clone(),
                                 problems: vec![why],
                             })
-                            .and_then(|sf| {
-                                let v = VehicleParams::from_file(vfile.clone(), &vsource)?;
-                                Scenario::build(sf, v, &sname, &sbase)
+                            .and_then(|sf| match &vfile {
+                                Some(vf) => {
+                                    let v = VehicleParams::from_file(vf.clone(), &vsource)?;
+                                    Scenario::build(sf, v, &sname, &sbase)
+                                }
+                                None => {
+                                    let (v, plant) =
+                                        crate::scenario::resolve_plant(&vref.reference(), &sbase)?;
+                                    Scenario::build_with_plant(
+                                        &crate::controllers::Registry::builtin(),
+                                        sf,
+                                        v,
+                                        plant,
+                                        &sname,
+                                        &sbase,
+                                    )
+                                }
                             });
                         match built {
                             Ok(scenario) => cells.push(Cell {
@@ -385,19 +407,28 @@ impl Campaign {
             .dispersion
             .is_active()
             .then(|| self.dispersion.draw(seed, s.vehicle.n_rotors()));
-        let dispersed = match &draw {
-            Some(d) => {
+        let dispersed = match (&draw, &cell.vehicle_file) {
+            (Some(d), Some(file)) => {
                 d.apply_to(&mut s);
-                match d.vehicle(&cell.vehicle_file, &cell.vehicle_source) {
+                match d.vehicle(file, &cell.vehicle_source) {
                     Ok(v) => Some(v),
                     Err(e) => return RunRow::failed(id, draw.clone(), &e.to_string()),
                 }
             }
-            None => None,
+            (Some(d), None) => {
+                d.apply_to(&mut s);
+                None
+            }
+            (None, _) => None,
         };
         let plant = dispersed.as_ref().unwrap_or(&s.vehicle);
         let mass = plant.mass_kg();
-        match crate::batch::run_vehicle_to_summary(&s, plant, sink) {
+        let result = if cell.vehicle_file.is_some() {
+            crate::batch::run_vehicle_to_summary(&s, plant, sink)
+        } else {
+            crate::batch::run_to_summary(&s, sink)
+        };
+        match result {
             Ok((summary, _)) => RunRow::from_summary(id, draw, mass, summary),
             Err(e) => RunRow::failed(id, draw, &e.to_string()),
         }
@@ -446,7 +477,12 @@ enum VehicleRef {
 impl VehicleRef {
     /// A built-in name stays a name; anything else is a file relative to `base`.
     fn resolve(reference: &str, base: &Path) -> Self {
-        if rotorlab_vehicle::builtin::text(reference).is_some() {
+        let builtin_plant = rotorlab_vehicle::identified::builtin_identified_text(reference)
+            .is_some()
+            || rotorlab_vehicle::testbed::BUILTIN_TESTBEDS
+                .iter()
+                .any(|(n, _)| *n == reference);
+        if rotorlab_vehicle::builtin::text(reference).is_some() || builtin_plant {
             Self::Builtin(reference.to_string())
         } else {
             Self::File(base.join(reference))
@@ -464,8 +500,20 @@ impl VehicleRef {
         }
     }
 
-    /// The parsed file, its source name and its text.
-    fn read(&self) -> Result<(VehicleFile, String, String), SimError> {
+    /// The parsed rotor-vehicle file (`None` for an identified vehicle or a testbed,
+    /// files with a `kind` key or such built-ins), its source name and its text.
+    fn read(&self) -> Result<(Option<VehicleFile>, String, String), SimError> {
+        if let Self::Builtin(n) = self
+            && let Some(t) =
+                rotorlab_vehicle::identified::builtin_identified_text(n).or_else(|| {
+                    rotorlab_vehicle::testbed::BUILTIN_TESTBEDS
+                        .iter()
+                        .find(|(name, _)| name == n)
+                        .map(|(_, t)| *t)
+                })
+        {
+            return Ok((None, format!("vehicles/{n}.toml"), t.to_string()));
+        }
         let (source, text) = match self {
             Self::Builtin(n) => (
                 format!("vehicles/{n}.toml"),
@@ -475,8 +523,11 @@ impl VehicleRef {
             ),
             Self::File(p) => (p.display().to_string(), crate::input::read_text(p)?),
         };
+        if rotorlab_vehicle::identified::vehicle_kind(&text).is_some() {
+            return Ok((None, source, text));
+        }
         let file: VehicleFile = rotorlab_vehicle::toml_de::from_str(&source, &text)?;
-        Ok((file, source, text))
+        Ok((Some(file), source, text))
     }
 }
 
