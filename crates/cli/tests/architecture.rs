@@ -10,6 +10,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("rotorlab-data", &[]),
     ("rotorlab-vehicle", &["rotorlab-lti", "rotorlab-data"]),
     ("rotorlab-control", &["rotorlab-lti", "rotorlab-data"]),
+    ("rotorlab-sysid", &["rotorlab-lti", "rotorlab-data"]),
     (
         "rotorlab-sim",
         &[
@@ -32,6 +33,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "rotorlab-control",
             "rotorlab-sim",
             "rotorlab-report",
+            "rotorlab-sysid",
         ],
     ),
 ];

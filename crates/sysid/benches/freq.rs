@@ -1,0 +1,4 @@
+//! Benchmarks (placeholder).
+fn main() {
+    divan::main();
+}
