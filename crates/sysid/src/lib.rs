@@ -25,10 +25,13 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod freq;
 pub mod record;
 pub mod signal;
+pub mod simulate;
 
 #[cfg(test)]
 mod testutil;
 
 pub use error::SysidError;
+pub use simulate::{simulate_tf, variance_accounted_for};
