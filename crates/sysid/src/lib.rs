@@ -25,6 +25,7 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod fit;
 pub mod freq;
 pub mod record;
 pub mod signal;

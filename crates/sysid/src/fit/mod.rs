@@ -1,0 +1,13 @@
+//! Transfer-function-with-delay fits to frequency responses (seed
+//! `001_4e85cbc9babbdfaf.txt` §3.2.1 model form, §3.5 CIFER fit), by Tischler's cost
+//! ([`cost`]) and a small Levenberg–Marquardt solver ([`lm`]) started from Levy's linear
+//! least squares ([`levy`]); the entry point is [`fit_tf`].
+
+pub mod cost;
+pub mod levy;
+pub mod lm;
+mod tf_fit;
+
+pub use cost::{FitData, J_GOOD, W_G, W_P, coherence_weight};
+pub use lm::{LmOptions, LmResult, levenberg_marquardt};
+pub use tf_fit::{TfFit, TfFitOptions, fit_tf};
