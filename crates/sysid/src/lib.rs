@@ -27,6 +27,7 @@
 pub mod error;
 pub mod fit;
 pub mod freq;
+pub mod physical;
 pub mod record;
 pub mod signal;
 pub mod simulate;
