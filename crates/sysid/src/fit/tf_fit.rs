@@ -322,4 +322,61 @@ mod tests {
             .is_err()
         );
     }
+
+    #[test]
+    fn fourth_order_with_delay_from_an_estimated_response() {
+        // Truth (the benchmark's): 9/(s² + 3.6s + 9) · 225/(s² + 12s + 225) e^{−0.04 s},
+        // noise-free sweep 0.2–30 rad/s, estimate on 0.4–25 rad/s. The fitted b₀/(s⁴ + …)
+        // e^{−τs} matches the truth within 1 dB and 5° over the fitted band, J < 10.
+        let dt = 0.01;
+        let mut den = vec![0.0; 5];
+        for (i, x) in [1.0, 3.6, 9.0].iter().enumerate() {
+            for (j, y) in [1.0, 12.0, 225.0].iter().enumerate() {
+                den[i + j] += x * y;
+            }
+        }
+        let truth = TransferFunction::new(vec![2025.0], den, Domain::Continuous)
+            .unwrap()
+            .with_delay(0.04)
+            .unwrap();
+        let p = SweepParams {
+            omega_min_rad_s: 0.2,
+            omega_max_rad_s: 30.0,
+            t_fade_s: 5.0,
+            ..SweepParams::default()
+        };
+        let u = TischlerSweep::new(p).unwrap().generate(dt).unwrap().value;
+        let y = simulate_tf(&truth, dt, &u).unwrap();
+        let o = FrfOptions {
+            omega_min_rad_s: 0.4,
+            omega_max_rad_s: 25.0,
+            n_points: 60,
+            ..FrfOptions::default()
+        };
+        let est = estimate_frf(
+            &[Segment {
+                input: &u,
+                output: &y,
+            }],
+            dt,
+            &o,
+        )
+        .unwrap();
+        let data = FitData::from_estimate(&est, 0.4, 25.0).unwrap();
+        let opts = TfFitOptions {
+            num_degree: 0,
+            den_degree: 4,
+            ..TfFitOptions::default()
+        };
+        let fit = fit_tf(&data, &opts).unwrap();
+        assert!(fit.cost_j < 10.0, "J = {}", fit.cost_j);
+        for &x in &data.omega_rad_s {
+            let (a, b) = (fit.tf.freq_eval(x), truth.freq_eval(x));
+            assert!(
+                (20.0 * (a.norm() / b.norm()).log10()).abs() < 1.0,
+                "ω = {x}"
+            );
+            assert!((a / b).arg().to_degrees().abs() < 5.0, "ω = {x}");
+        }
+    }
 }
