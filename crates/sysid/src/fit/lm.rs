@@ -106,8 +106,11 @@ pub fn levenberg_marquardt(
         let mut accepted = false;
         for _ in 0..30 {
             let mut a = jtj.clone();
+            // Marquardt's scaling by diag(JᵀJ), floored so a parameter the residuals do not
+            // see still gets a damped (zero) step instead of a singular system.
+            let floor = 1e-9 * (0..n).map(|j| jtj[(j, j)]).fold(0.0, f64::max) + 1e-300;
             for j in 0..n {
-                a[(j, j)] += lambda * jtj[(j, j)].max(1e-12);
+                a[(j, j)] += lambda * jtj[(j, j)].max(floor);
             }
             let Some(delta) = a.lu().solve(&(-&g)) else {
                 lambda *= 2.0;
@@ -203,5 +206,22 @@ mod tests {
             LmOptions::default(),
         );
         assert_eq!(bounded.params[1], 0.3);
+    }
+
+    #[test]
+    fn a_parameter_the_residuals_ignore_stays_put() {
+        // r = p₀ − 3 ignores p₁: p₀ → 3 (to 1e-9), p₁ stays at its start 5 (exactly).
+        let res = levenberg_marquardt(
+            |p, r| {
+                r.clear();
+                r.push(p[0] - 3.0);
+            },
+            &[0.0, 5.0],
+            &[f64::NEG_INFINITY; 2],
+            &[f64::INFINITY; 2],
+            LmOptions::default(),
+        );
+        assert!((res.params[0] - 3.0).abs() < 1e-9, "{res:?}");
+        assert_eq!(res.params[1], 5.0);
     }
 }
