@@ -141,12 +141,12 @@ pub fn fit_tf_time(
             p_lo * (p_hi / p_lo).powf(i as f64 / (starts - 1) as f64)
         };
         // (s + p)^n, and the numerator scaled to unit DC gain, then to the best static gain.
-        let mut den = vec![1.0];
-        for _ in 0..n {
-            den.push(0.0);
-            for k in (1..den.len()).rev() {
-                den[k] += pole * den[k - 1];
-            }
+        // (s + p)^n = Σ_k C(n, k) p^k s^{n−k}.
+        let mut den = Vec::with_capacity(n + 1);
+        let mut binom = 1.0;
+        for k in 0..=n {
+            den.push(binom * pole.powi(k as i32));
+            binom = binom * (n - k) as f64 / (k + 1) as f64;
         }
         let mut p0 = vec![0.0; m + 1];
         p0[m] = den[n];
