@@ -57,6 +57,26 @@ impl Default for FrfOptions {
     }
 }
 
+impl FrfOptions {
+    /// The default options with five window lengths log-spaced from `T_rec/2` down to
+    /// `T_rec/18` (5, 8.7, 15, 26 and 45 s for a 90 s record): the longest window at most half
+    /// the record (Tischler & Remple ch. 7).
+    ///
+    /// # Errors
+    /// [`SysidError::Invalid`] for a record length not finite and > 0.
+    pub fn for_record(record_s: f64) -> Result<Self, SysidError> {
+        crate::error::positive("record_s", record_s)?;
+        let longest = record_s / 2.0;
+        let windows_s = (0..5)
+            .map(|i| longest / 9f64.powf(f64::from(4 - i) / 4.0))
+            .collect();
+        Ok(Self {
+            windows_s,
+            ..Self::default()
+        })
+    }
+}
+
 /// What one window length contributed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindowSummary {

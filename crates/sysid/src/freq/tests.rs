@@ -190,3 +190,14 @@ fn random_error_formula() {
     assert_eq!(random_error(1.0, 10.0), 0.0);
     assert!(random_error(0.0, 10.0).is_infinite());
 }
+
+#[test]
+fn windows_for_a_record() {
+    // 90 s: 5, 8.66, 15, 25.98, 45 s (ratio 9^{1/4} = 1.732), to 1e-9.
+    let o = FrfOptions::for_record(90.0).unwrap();
+    let expect = [5.0, 8.660_254_04, 15.0, 25.980_762_11, 45.0];
+    for (a, b) in o.windows_s.iter().zip(expect) {
+        assert!((a - b).abs() < 1e-8, "{a} vs {b}");
+    }
+    assert!(FrfOptions::for_record(0.0).is_err());
+}

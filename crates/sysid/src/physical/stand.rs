@@ -122,7 +122,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// by `rotorlab_data::csv`).
 ///
 /// # Errors
-/// [`SysidError::MissingColumn`]; [`SysidError::NonFinite`] naming the column and row.
+/// [`SysidError::MissingColumn`]; [`SysidError::Invalid`] naming the column and row of a
+/// non-finite value.
 pub fn stand_rows_from_table(
     table: &Table,
     rpm: &str,
@@ -136,11 +137,10 @@ pub fn stand_rows_from_table(
     ];
     for (name, c) in [rpm, thrust, torque].iter().zip(&cols) {
         if let Some(i) = c.iter().position(|v| !v.is_finite()) {
-            return Err(SysidError::NonFinite {
-                column: (*name).to_string(),
-                row: i,
-                t_s: f64::NAN,
-            });
+            return Err(SysidError::invalid(
+                format!("column `{name}`"),
+                format!("row {i}: non-finite value {}", c[i]),
+            ));
         }
     }
     Ok((0..table.n_rows())
@@ -364,10 +364,9 @@ mod tests {
         )
         .unwrap();
         let e = stand_rows_from_table(&t, "rpm", "thrust_n", "torque_n_m").unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("column `thrust_n`: non-finite value"),
-            "{e}"
+        assert_eq!(
+            e.to_string(),
+            "column `thrust_n`: row 1: non-finite value NaN"
         );
         assert!(matches!(
             stand_rows_from_table(&t, "rpm", "T", "torque_n_m"),

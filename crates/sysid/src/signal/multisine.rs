@@ -8,8 +8,9 @@
 //! ```
 //!
 //! Every harmonic of the period `T` from `k_min` to `k_max` gets the same amplitude `a`;
-//! Schroeder's phases keep the crest factor near 1.7 where random phases give
-//! typically 2.5–3.5 and zero phases `√(2N)`.
+//! Schroeder's phases keep the crest factor near 1.7 (1.72 for 30 harmonics) where
+//! random phases give 2.3–3.4 (mean 2.8 over the 20 draws of the test) and zero phases
+//! `√(2N)`.
 
 use super::Signal;
 use crate::SysidError;
@@ -135,11 +136,12 @@ mod tests {
 
     #[test]
     fn schroeder_phases_lower_the_crest_factor() {
-        // 30 harmonics of 1/20 s. Schroeder (1970): crest ≈ 1.7 for a flat spectrum (bound
-        // here < 1.9); zero phases peak at N a with rms a√(N/2): crest √(2N) = √60 (to 1 %);
-        // random phases (20 draws) average ≥ 2.3 and every draw is above Schroeder's.
+        // 30 harmonics of 1/20 s. Schroeder (1970): crest ≈ 1.7 for a flat spectrum (1.72
+        // here, bound < 1.8); zero phases peak at N a with rms a√(N/2): crest √(2N) = √60 (to 1 %);
+        // random phases (20 draws; 2.32–3.39 here) average > 2.5 and every draw is above
+        // Schroeder's.
         let sch = crest(&Multisine::schroeder(20.0, 1, 30, 1.0).unwrap());
-        assert!(sch < 1.9, "Schroeder crest {sch}");
+        assert!(sch < 1.8, "Schroeder crest {sch}");
         let zero = crest(&Multisine::new(20.0, 1, 30, 1.0, vec![0.0; 30]).unwrap());
         assert!(
             (zero / 60f64.sqrt() - 1.0).abs() < 0.01,
@@ -155,7 +157,7 @@ mod tests {
             })
             .collect();
         let mean = random.iter().sum::<f64>() / 20.0;
-        assert!(mean > 2.3, "mean random-phase crest {mean}");
+        assert!(mean > 2.5, "mean random-phase crest {mean}");
         assert!(random.iter().all(|c| *c > sch), "{random:?} vs {sch}");
     }
 
