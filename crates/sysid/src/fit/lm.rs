@@ -162,7 +162,7 @@ mod tests {
     #[test]
     fn rosenbrock_minimum() {
         // Rosenbrock as least squares r = (10(y − x²), 1 − x): minimum (1, 1), S = 0
-        // (Nocedal & Wright §10.3 test problem); from (−1.2, 1) to 1e-6.
+        // (the Rosenbrock function); from (−1.2, 1) to 1e-6.
         let res = levenberg_marquardt(
             |p, r| {
                 r.clear();

@@ -1,5 +1,5 @@
 //! The composite over several window lengths (CIFER's COMPOSITE, seed
-//! `001_4e85cbc9babbdfaf.txt` §3.5, method of Tischler & Remple ch. 8).
+//! `001_4e85cbc9babbdfaf.txt` §3.5, method of Tischler & Remple ch. 7).
 //!
 //! At each output frequency `ω`, every window length `i` that resolves it
 //! (`ω ≥ periods · 2π/T_win,i`, `ω` below Nyquist) gives `H_i`, `γ²_i`, `ε_i`. The composite

@@ -4,7 +4,7 @@
 //! Hann window `w_i = sin²(π i / N)`, `i = 0 … N − 1` (periodic form, Harris, "On the use
 //! of windows for harmonic analysis with the DFT", Proc. IEEE 66, 1978). Overlapped
 //! windows are correlated, so `n_d` windows give fewer than `n_d` independent averages;
-//! Welch (IEEE Trans. Audio Electroacoust. 15, 1967, eq. 11) gives the equivalent number
+//! Welch (IEEE Trans. Audio Electroacoust. 15, 1967) gives the equivalent number
 //!
 //! ```text
 //! n_eff = n_d / (1 + 2 Σ_{j=1}^{n_d−1} (1 − j/n_d) ρ(j·hop)²),

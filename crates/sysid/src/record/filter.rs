@@ -4,7 +4,7 @@
 //! The section is the bilinear transform of `ω_c²/(s² + √2 ω_c s + ω_c²)` prewarped at the
 //! cut-off: with `K = tan(π f_c/f_s)` and `n = 1/(1 + √2 K + K²)`,
 //! `b = [K², 2K², K²] n`, `a = [1, 2(K² − 1) n, (1 − √2 K + K²) n]`
-//! (Oppenheim & Schafer, *Discrete-Time Signal Processing*, 3rd ed., §7.1). Forward and
+//! (Oppenheim & Schafer, *Discrete-Time Signal Processing*, 3rd ed., ch. 7, bilinear transformation). Forward and
 //! backward passes square the magnitude and cancel the phase: the gain at `f_c` is
 //! exactly 1/2 (−6.02 dB). Each end is padded by odd reflection over `3 f_s/f_c` samples
 //! and the state starts at the steady state of the first padded sample, so a constant
@@ -127,7 +127,7 @@ mod tests {
     #[test]
     fn gain_at_cutoff_is_one_half_with_no_phase() {
         // Sine at f_c = 2 Hz, 200 Hz sampling: forward–backward Butterworth gain |H(f_c)|² =
-        // 1/2 exactly (prewarped bilinear design, Oppenheim & Schafer §7.1) and zero phase, so
+        // 1/2 exactly (prewarped bilinear design, Oppenheim & Schafer ch. 7) and zero phase, so
         // away from the ends y = x/2 pointwise (tolerance 0.01 of the amplitude).
         let dt = 0.005;
         let x: Vec<f64> = (0..2000)

@@ -2,7 +2,7 @@
 //!
 //! A Fibonacci LFSR of `n` bits, bit `i` (1-based) of the state: each clock the output is
 //! bit `n`, the new bit 1 is the XOR of the tap bits, and the state shifts up by one.
-//! With the taps of a primitive polynomial (Xilinx application note XAPP052, table 3)
+//! With the taps of a primitive polynomial (Xilinx application note XAPP052, "Efficient shift registers, LFSR counters")
 //! the state visits all `2ⁿ − 1` non-zero values, so one period has `2ⁿ − 1` bits:
 //! `2ⁿ⁻¹` ones and `2ⁿ⁻¹ − 1` zeros (Golomb, *Shift Register Sequences*, 1967). The
 //! output holds `+A` for a one and `−A` for a zero for one clock period `Δt_clock`, so its
@@ -14,7 +14,7 @@ use crate::SysidError;
 use crate::error::{finite, positive};
 
 /// Feedback taps (1-based bit numbers) of a maximal-length LFSR with `n` bits, 2 ≤ n ≤ 24
-/// (XAPP052 table 3; each is checked by a test to give period `2ⁿ − 1`).
+/// (XAPP052; each is checked by a test to give period `2ⁿ − 1`).
 #[must_use]
 pub fn lfsr_taps(register_len: u32) -> Option<&'static [u32]> {
     Some(match register_len {

@@ -1,7 +1,7 @@
 //! Pulse inputs for time-domain identification: the step of seed
 //! `000_0c5d9b5842edcee3.txt` §VI (step responses of the AR.Drone fitted to
 //! transfer functions), the doublet and the 3-2-1-1 (Tischler & Remple, *Aircraft and
-//! Rotorcraft System Identification*, 2nd ed., ch. 5, cited by seed 001 as [30]).
+//! Rotorcraft System Identification*, 2nd ed., on flight-test inputs; the book is seed 001's reference [30]).
 //!
 //! A pulse of width `Δt` starts at `t₀`; the shapes are, in units of `Δt`:
 //! step `+A` from `t₀` on; doublet `+A` for 1, `−A` for 1; 3-2-1-1 `+A` for 3, `−A` for 2,
@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn shapes_have_their_segments_and_zero_mean() {
-        // 3-2-1-1 of width 0.5 s from 1 s: +3Δt −2Δt +Δt −Δt (Tischler & Remple ch. 5):
+        // 3-2-1-1 of width 0.5 s from 1 s: +3Δt −2Δt +Δt −Δt (Tischler & Remple):
         // 7 widths in all, net area (3 − 2 + 1 − 1)·A·Δt = 0.5; exact on a 0.01 s grid to 1e-9.
         let p = Pulse::new(PulseShape::ThreeTwoOneOne, 2.0, 0.5, 1.0).unwrap();
         assert!((p.end_s() - 4.5).abs() < 1e-12);
