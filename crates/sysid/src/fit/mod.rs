@@ -7,6 +7,7 @@
 pub mod cost;
 pub mod levy;
 pub mod lm;
+mod model_out;
 mod tf_fit;
 mod time_fit;
 

@@ -3,7 +3,10 @@
 //!
 //! At each output frequency `ω`, every window length `i` that resolves it
 //! (`ω ≥ periods · 2π/T_win,i`, `ω` below Nyquist) gives `H_i`, `γ²_i`, `ε_i`. The composite
-//! minimises `Σ_i |H − H_i|²/ε_i²`:
+//! minimises `Σ_i |H − H_i|²/ε_i²`, with `ε_i` computed from the coherence corrected for
+//! the bias of few averages ([`debiased_coherence`]) — a long window with two or three
+//! averages shows a spuriously high `γ²` and would otherwise win the weighting where
+//! nothing is coherent:
 //!
 //! ```text
 //! H_c = Σ_i w_i H_i / Σ_i w_i,   w_i = 1/ε_i²
@@ -11,10 +14,11 @@
 //!
 //! and its spectra are the same weighted means of `G_xx,i`, `G_yy,i`, `G_xy,i`, giving the
 //! composite coherence `γ²_c = |G_xy,c|²/(G_xx,c G_yy,c)`. The windows reuse the same data,
-//! so their errors are not independent: the composite random error is
-//! `ε_r(γ²_c, n̄_d)` with `n̄_d` the weighted mean of the windows' `n_d`, not the smaller
-//! `1/√Σw_i`. A frequency is usable when `γ²_c ≥ coherence_min` (0.6 by default, a common
-//! CIFER guideline).
+//! so their errors are not independent: with `n̄_d` the weighted mean of the windows'
+//! `n_d`, the composite random error is `ε_r(γ²_debiased, n̄_d)`, not the smaller
+//! `1/√Σw_i`, and a frequency is usable when the bias-corrected
+//! `γ²_debiased = debiased_coherence(γ²_c, n̄_d) ≥ coherence_min` (0.6 by default, a
+//! common CIFER guideline). The raw `γ²_c` is reported too, as CIFER reports it.
 
 use num_complex::Complex64 as Complex;
 use rotorlab_data::Table;
@@ -103,11 +107,15 @@ pub struct FrfEstimate {
     pub phase_deg: Vec<f64>,
     /// Composite coherence `γ²_c` (0 where no window resolves the frequency).
     pub coherence: Vec<f64>,
-    /// Composite random error `ε_r` (infinite where no window resolves the frequency).
+    /// Composite coherence corrected for the bias of few averages,
+    /// [`debiased_coherence`]`(γ²_c, n̄_d)`: what `usable` and `random_error` use.
+    pub coherence_debiased: Vec<f64>,
+    /// Composite random error `ε_r(γ²_debiased, n̄_d)` (infinite where no window resolves
+    /// the frequency or nothing is coherent).
     pub random_error: Vec<f64>,
     /// Number of window lengths used at each frequency.
     pub n_windows_used: Vec<usize>,
-    /// `γ²_c ≥ coherence_min` at each frequency.
+    /// `γ²_debiased ≥ coherence_min` at each frequency.
     pub usable: Vec<bool>,
     /// The longest run of usable frequencies, `(first, last)` \[rad/s\].
     pub usable_band_rad_s: Option<(f64, f64)>,
@@ -181,6 +189,7 @@ pub fn estimate_frf(
         mag_db: Vec::with_capacity(n),
         phase_deg: Vec::with_capacity(n),
         coherence: Vec::with_capacity(n),
+        coherence_debiased: Vec::with_capacity(n),
         random_error: Vec::with_capacity(n),
         n_windows_used: Vec::with_capacity(n),
         usable: Vec::with_capacity(n),
@@ -196,15 +205,17 @@ pub fn estimate_frf(
             .filter_map(|(s, _)| s.at(w).map(|p| (p, s.n_effective)))
             .filter(|(p, _)| p.coherence > 0.0 && p.h.re.is_finite() && p.h.im.is_finite())
             .collect();
-        let (h, coh, err) = combine(&points);
+        let (h, coh, nd) = combine(&points);
+        let debiased = debiased_coherence(coh, nd);
         est.h.push(h);
         est.mag_db.push(20.0 * h.norm().log10());
         phase_rad.push(h.arg());
         est.coherence.push(coh);
-        est.random_error.push(err);
+        est.coherence_debiased.push(debiased);
+        est.random_error.push(random_error(debiased, nd));
         est.n_windows_used.push(points.len());
         est.usable
-            .push(!points.is_empty() && coh >= opts.coherence_min);
+            .push(!points.is_empty() && debiased >= opts.coherence_min);
     }
     rotorlab_lti::freq::unwrap_phase(&mut phase_rad);
     est.phase_deg = phase_rad.iter().map(|p| p.to_degrees()).collect();
@@ -212,17 +223,24 @@ pub fn estimate_frf(
     Ok(est)
 }
 
-/// `(H_c, γ²_c, ε_c)` of the points (module docs); NaN, 0, ∞ for none.
+/// `(H_c, γ²_c, n̄_d)` of the points (module docs); NaN, 0, 0 for none.
 fn combine(points: &[(SpectralPoint, f64)]) -> (Complex, f64, f64) {
     if points.is_empty() {
-        return (Complex::new(f64::NAN, f64::NAN), 0.0, f64::INFINITY);
+        return (Complex::new(f64::NAN, f64::NAN), 0.0, 0.0);
     }
-    // ε is floored at 1e-6 so noise-free data (γ² = 1) gets a finite weight.
+    // Weights from the bias-corrected coherence (module docs); ε is floored at 1e-6 so
+    // noise-free data (γ² = 1) gets a finite weight.
     let weights: Vec<f64> = points
         .iter()
-        .map(|(p, _)| 1.0 / p.random_error.max(1e-6).powi(2))
+        .map(|(p, n)| {
+            let e = random_error(debiased_coherence(p.coherence, *n), *n);
+            1.0 / e.max(1e-6).powi(2)
+        })
         .collect();
     let total: f64 = weights.iter().sum();
+    if total.is_nan() || total <= 0.0 {
+        return (Complex::new(f64::NAN, f64::NAN), 0.0, 0.0);
+    }
     let mut h = Complex::new(0.0, 0.0);
     let (mut gxx, mut gyy, mut gxy, mut nd) = (0.0, 0.0, Complex::new(0.0, 0.0), 0.0);
     for ((p, n_eff), wi) in points.iter().zip(&weights) {
@@ -238,7 +256,19 @@ fn combine(points: &[(SpectralPoint, f64)]) -> (Complex, f64, f64) {
     } else {
         0.0
     };
-    (h, coh, random_error(coh, nd))
+    (h, coh, nd)
+}
+
+/// Coherence with the bias of few averages removed, `max(0, (n_d γ² − 1)/(n_d − 1))`, which
+/// inverts `E[γ̂²] ≈ γ² + (1 − γ²)²/n_d` to first order (Carter, Knapp & Nuttall, IEEE Trans.
+/// Audio Electroacoust. 21, 1973): 0 for the `1/n_d` an unrelated output shows, 1 for 1;
+/// 0 for `n_d ≤ 1`, where one window always shows `γ̂² = 1`.
+#[must_use]
+pub fn debiased_coherence(coherence: f64, n_effective: f64) -> f64 {
+    if n_effective <= 1.0 {
+        return 0.0;
+    }
+    ((n_effective * coherence - 1.0) / (n_effective - 1.0)).clamp(0.0, 1.0)
 }
 
 /// Index range `(first, last)` of the longest run of `true`.
@@ -261,8 +291,8 @@ fn longest_run(flags: &[bool]) -> Option<(usize, usize)> {
 }
 
 impl FrfEstimate {
-    /// The estimate as a table: `omega_rad_s, mag_db, phase_deg, coherence, random_error,
-    /// usable` (1 or 0), one row per frequency.
+    /// The estimate as a table: `omega_rad_s, mag_db, phase_deg, coherence,
+    /// coherence_debiased, random_error, usable` (1 or 0), one row per frequency.
     ///
     /// # Errors
     /// None in practice (fixed, distinct column names); [`SysidError::Data`] otherwise.
@@ -272,10 +302,11 @@ impl FrfEstimate {
             "mag_db",
             "phase_deg",
             "coherence",
+            "coherence_debiased",
             "random_error",
             "usable",
         ];
-        let units = ["rad/s", "dB", "deg", "", "", ""];
+        let units = ["rad/s", "dB", "deg", "", "", "", ""];
         let mut t = Table::with_units(
             names.iter().map(|s| (*s).to_string()).collect(),
             units.iter().map(|s| (*s).to_string()).collect(),
@@ -287,6 +318,7 @@ impl FrfEstimate {
                 self.mag_db[i],
                 self.phase_deg[i],
                 self.coherence[i],
+                self.coherence_debiased[i],
                 self.random_error[i],
                 f64::from(u8::from(self.usable[i])),
             ]);

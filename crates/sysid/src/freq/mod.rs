@@ -23,7 +23,9 @@ mod composite;
 mod spectra;
 mod window;
 
-pub use composite::{FrfEstimate, FrfOptions, WindowSummary, estimate_frf, log_grid};
+pub use composite::{
+    FrfEstimate, FrfOptions, WindowSummary, debiased_coherence, estimate_frf, log_grid,
+};
 pub use spectra::{WindowSpectra, window_spectra};
 pub use window::{effective_averages, hann};
 

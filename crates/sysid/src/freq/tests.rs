@@ -81,7 +81,8 @@ fn noise_free_second_order_with_delay() {
     let (lo, hi) = est.usable_band_rad_s.unwrap();
     assert!(lo <= 0.5 && hi >= 12.0, "usable band {lo}–{hi} rad/s");
     assert_eq!(est.windows.len(), 5);
-    assert_eq!(est.to_table().unwrap().n_rows(), 50);
+    let table = est.to_table().unwrap();
+    assert_eq!((table.n_rows(), table.columns().len()), (50, 7));
 }
 
 #[test]
@@ -200,4 +201,37 @@ fn windows_for_a_record() {
         assert!((a - b).abs() < 1e-8, "{a} vs {b}");
     }
     assert!(FrfOptions::for_record(0.0).is_err());
+}
+
+#[test]
+fn unrelated_output_has_low_coherence() {
+    // Output independent of the input: the expected coherence is of the order of 1/n_d
+    // (Bendat & Piersol ch. 9, bias of γ² estimates), so no frequency reaches γ² ≥ 0.6 and
+    // no usable band is reported; the mean composite γ² stays below 0.2.
+    let u = sweep();
+    let mut rng = SplitMix(77);
+    let y: Vec<f64> = (0..u.len()).map(|_| rng.gaussian()).collect();
+    let est = estimate_frf(
+        &[Segment {
+            input: &u,
+            output: &y,
+        }],
+        DT,
+        &opts(),
+    )
+    .unwrap();
+    assert!(est.usable.iter().all(|u| !u), "{:?}", est.coherence);
+    assert!(est.usable_band_rad_s.is_none());
+    let mean = est.coherence.iter().sum::<f64>() / est.coherence.len() as f64;
+    assert!(mean < 0.2, "{mean}");
+}
+
+#[test]
+fn debiasing_removes_the_floor_of_few_averages() {
+    // (n γ² − 1)/(n − 1): the 1/n an unrelated output shows maps to 0, 1 stays 1, and
+    // γ² = 0.6 with n = 5 becomes (3 − 1)/4 = 0.5 (exact); one window gives 0.
+    assert_eq!(debiased_coherence(0.2, 5.0), 0.0);
+    assert_eq!(debiased_coherence(1.0, 5.0), 1.0);
+    assert!((debiased_coherence(0.6, 5.0) - 0.5).abs() < 1e-15);
+    assert_eq!(debiased_coherence(1.0, 1.0), 0.0);
 }
