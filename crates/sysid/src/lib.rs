@@ -14,7 +14,9 @@
 //!   COMPOSITE (seed 001 §3.5): overlapped tapered windows, averaged spectra, `H₁`,
 //!   coherence, random error, and a composite over several window lengths;
 //! * [`fit`]: transfer function with delay fitted to a frequency response by Tischler's
-//!   cost `J` and Levenberg–Marquardt, giving a [`rotorlab_lti::TransferFunction`];
+//!   cost `J` and Levenberg–Marquardt, giving a [`rotorlab_lti::TransferFunction`] (and a
+//!   model file); the same form fitted to a step response (seed 000 §VI);
+//! * [`simulate`]: the response of a fitted model to a recorded input, for validation;
 //! * [`physical`]: thrust and torque coefficients from a stand table (seed
 //!   `002_a62f4c029c233bfd.txt` §3.2.2.1, Table 3.1), lift and drag factors (seed
 //!   `003_b9555e79c69d0d6d.txt` §3.1, §4.1), moments of inertia from pendulum periods
