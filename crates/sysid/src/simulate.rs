@@ -3,7 +3,7 @@
 //! driven by the same step as the vehicle, its response compared with the record).
 //!
 //! The model is realised with [`rotorlab_lti::tf2ss`] and simulated with
-//! [`rotorlab_lti::lsim`] with a first-order hold (exact for piecewise-linear inputs);
+//! [`rotorlab_lti::lsim()`] with a first-order hold (exact for piecewise-linear inputs);
 //! the transfer function's delay is an input delay.
 
 use rotorlab_lti::{InputHold, LsimOptions, TransferFunction, lsim, tf2ss};

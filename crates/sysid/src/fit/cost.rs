@@ -1,6 +1,6 @@
 //! Tischler's frequency-response cost function (Tischler & Remple, *Aircraft and
 //! Rotorcraft System Identification*, 2nd ed., ch. 11, transfer-function modelling; the
-//! book is seed `001_4e85cbc9babbdfaf.txt`'s reference [30], which the seed follows for
+//! book is seed `001_4e85cbc9babbdfaf.txt`'s reference \[30\], which the seed follows for
 //! its CIFER fits in §3.5 without printing the cost):
 //!
 //! ```text

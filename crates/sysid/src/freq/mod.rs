@@ -1,7 +1,7 @@
 //! Frequency-response estimation in the manner of CIFER's FRESPID and COMPOSITE
 //! (seed `001_4e85cbc9babbdfaf.txt` §3.5: the sweep records "converted into frequency
 //! domain" by CIFER; the method is Tischler & Remple, *Aircraft and Rotorcraft System
-//! Identification*, 2nd ed., ch. 7, the seed's reference [30]).
+//! Identification*, 2nd ed., ch. 7, the seed's reference \[30\]).
 //!
 //! For each window length ([`window_spectra`]): overlapped Hann-tapered windows, averaged
 //! spectra `G_xx`, `G_yy`, `G_xy`. At each frequency ([`SpectralPoint`], Bendat & Piersol,

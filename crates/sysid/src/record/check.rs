@@ -92,7 +92,7 @@ pub fn check_record(table: &Table, time_column: &str, opts: RecordCheck) -> Resu
 /// For frequency responses the longest window should hold about two periods of the
 /// lowest frequency and be at most half the record (Tischler & Remple, *Aircraft and
 /// Rotorcraft System Identification*, 2nd ed., ch. 7; seed `001_4e85cbc9babbdfaf.txt`
-/// §3.3 cites the book as [30] for the 90 s records it flies): `periods = 4` for a whole
+/// §3.3 cites the book as \[30\] for the 90 s records it flies): `periods = 4` for a whole
 /// record.
 ///
 /// # Errors

@@ -1,7 +1,7 @@
 //! Pulse inputs for time-domain identification: the step of seed
 //! `000_0c5d9b5842edcee3.txt` §VI (step responses of the AR.Drone fitted to
 //! transfer functions), the doublet and the 3-2-1-1 (Tischler & Remple, *Aircraft and
-//! Rotorcraft System Identification*, 2nd ed., on flight-test inputs; the book is seed 001's reference [30]).
+//! Rotorcraft System Identification*, 2nd ed., on flight-test inputs; the book is seed 001's reference \[30\]).
 //!
 //! A pulse of width `Δt` starts at `t₀`; the shapes are, in units of `Δt`:
 //! step `+A` from `t₀` on; doublet `+A` for 1, `−A` for 1; 3-2-1-1 `+A` for 3, `−A` for 2,
