@@ -14,4 +14,4 @@ mod time_fit;
 pub use cost::{FitData, J_GOOD, W_G, W_P, coherence_weight};
 pub use lm::{LmOptions, LmResult, levenberg_marquardt};
 pub use tf_fit::{TfFit, TfFitOptions, fit_tf};
-pub use time_fit::{TimeFit, TimeFitOptions, fit_tf_time};
+pub use time_fit::{TimeFit, TimeFitOptions, fit_tf_time, fit_tf_time_records};

@@ -15,6 +15,7 @@
 use rotorlab_lti::{Domain, TransferFunction};
 
 use super::lm::{LmOptions, levenberg_marquardt};
+use crate::freq::Segment;
 use crate::{SysidError, simulate_tf, variance_accounted_for};
 
 /// Structure and search options of [`fit_tf_time`].
@@ -83,11 +84,34 @@ fn tf_of(p: &[f64], m: usize, n: usize) -> Result<TransferFunction, SysidError> 
 /// every `dt_s` from rest (module documentation).
 ///
 /// # Errors
-/// [`SysidError::Invalid`] for mismatched or too short records, a bad structure or
-/// `τ_max`; [`SysidError::Fit`] when no start simulates to a finite response.
+/// As [`fit_tf_time_records`].
 pub fn fit_tf_time(
     u: &[f64],
     y: &[f64],
+    dt_s: f64,
+    opts: &TimeFitOptions,
+) -> Result<TimeFit, SysidError> {
+    fit_tf_time_records(
+        &[Segment {
+            input: u,
+            output: y,
+        }],
+        dt_s,
+        opts,
+    )
+}
+
+/// Fit one transfer function with delay to several records of the same manoeuvre, each
+/// simulated from rest and all residuals minimised together (seed
+/// `000_0c5d9b5842edcee3.txt` §VI: identical manoeuvres flown several times and combined).
+/// The starting delay is taken from the first record; VAF and RMS error are over all.
+///
+/// # Errors
+/// [`SysidError::Invalid`] for no record, a record whose input and output differ in length
+/// or is too short, a bad structure or `τ_max`; [`SysidError::Fit`] when no start simulates
+/// to a finite response.
+pub fn fit_tf_time_records(
+    records: &[Segment<'_>],
     dt_s: f64,
     opts: &TimeFitOptions,
 ) -> Result<TimeFit, SysidError> {
@@ -105,29 +129,45 @@ pub fn fit_tf_time(
             format!("must be finite and ≥ 0, found {}", opts.tau_max_s),
         ));
     }
+    let Some(first) = records.first() else {
+        return Err(SysidError::invalid("records", "needs at least one record"));
+    };
     let n_par = m + n + 2;
-    if u.len() != y.len() || u.len() < 2 * n_par {
-        return Err(SysidError::invalid(
-            "y",
-            format!(
-                "needs as many samples as u and at least {}, found {} and {}",
-                2 * n_par,
-                y.len(),
-                u.len()
-            ),
-        ));
+    for (i, r) in records.iter().enumerate() {
+        if r.input.len() != r.output.len() || r.input.len() < 2 * n_par {
+            return Err(SysidError::invalid(
+                format!("record {i}"),
+                format!(
+                    "needs as many output as input samples and at least {}, found {} and {}",
+                    2 * n_par,
+                    r.output.len(),
+                    r.input.len()
+                ),
+            ));
+        }
     }
-    let t_rec = u.len() as f64 * dt_s;
-    let tau0 = (onset(y, dt_s) - onset(u, dt_s)).clamp(0.0, opts.tau_max_s);
+    let y_all: Vec<f64> = records
+        .iter()
+        .flat_map(|r| r.output.iter().copied())
+        .collect();
+    let t_rec = records.iter().map(|r| r.input.len()).max().unwrap_or(0) as f64 * dt_s;
+    let tau0 = (onset(first.output, dt_s) - onset(first.input, dt_s)).clamp(0.0, opts.tau_max_s);
     let mut lower = vec![f64::NEG_INFINITY; n_par];
     let mut upper = vec![f64::INFINITY; n_par];
     lower[n_par - 1] = 0.0;
     upper[n_par - 1] = opts.tau_max_s;
+    let simulate_all = |tf: &TransferFunction| -> Result<Vec<f64>, SysidError> {
+        let mut out = Vec::with_capacity(y_all.len());
+        for r in records {
+            out.extend(simulate_tf(tf, dt_s, r.input)?);
+        }
+        Ok(out)
+    };
     let residuals = |p: &[f64], r: &mut Vec<f64>| {
         r.clear();
-        match tf_of(p, m, n).and_then(|tf| simulate_tf(&tf, dt_s, u)) {
-            Ok(yh) => r.extend(yh.iter().zip(y).map(|(a, b)| a - b)),
-            Err(_) => r.extend(std::iter::repeat_n(f64::NAN, y.len())),
+        match tf_of(p, m, n).and_then(|tf| simulate_all(&tf)) {
+            Ok(yh) => r.extend(yh.iter().zip(&y_all).map(|(a, b)| a - b)),
+            Err(_) => r.extend(std::iter::repeat_n(f64::NAN, y_all.len())),
         }
     };
     let starts = opts.starts.max(1);
@@ -140,8 +180,8 @@ pub fn fit_tf_time(
         } else {
             p_lo * (p_hi / p_lo).powf(i as f64 / (starts - 1) as f64)
         };
-        // (s + p)^n, and the numerator scaled to unit DC gain, then to the best static gain.
-        // (s + p)^n = Σ_k C(n, k) p^k s^{n−k}.
+        // (s + p)^n = Σ_k C(n, k) p^k s^{n−k}; the numerator gives unit DC gain, then the
+        // least-squares static gain.
         let mut den = Vec::with_capacity(n + 1);
         let mut binom = 1.0;
         for k in 0..=n {
@@ -154,10 +194,10 @@ pub fn fit_tf_time(
         p0.push(tau0);
         let mut r = Vec::new();
         residuals(&p0, &mut r);
-        let yh: Vec<f64> = r.iter().zip(y).map(|(e, yk)| e + yk).collect();
-        let (num, dd) = yh
+        let (num, dd) = r
             .iter()
-            .zip(y)
+            .zip(&y_all)
+            .map(|(e, yk)| (e + yk, yk))
             .fold((0.0, 0.0), |(a, b), (h, yk)| (a + h * yk, b + h * h));
         if dd > 0.0 && (num / dd).is_finite() {
             p0[m] *= num / dd;
@@ -174,11 +214,11 @@ pub fn fit_tf_time(
         });
     };
     let tf = tf_of(&p, m, n)?;
-    let yh = simulate_tf(&tf, dt_s, u)?;
+    let yh = simulate_all(&tf)?;
     Ok(TimeFit {
         tf,
-        rms_error: (cost / y.len() as f64).sqrt(),
-        vaf: variance_accounted_for(y, &yh),
+        rms_error: (cost / y_all.len() as f64).sqrt(),
+        vaf: variance_accounted_for(&y_all, &yh),
         starts: tried,
     })
 }
@@ -234,5 +274,53 @@ mod tests {
             b.overshoot_pct
         );
         assert!(fit_tf_time(&u[..3], &y[..3], dt, &TimeFitOptions::default()).is_err());
+    }
+
+    #[test]
+    fn two_repeated_steps_fit_together() {
+        // Seed 000 §VI: the same step flown twice (0.2 and −0.15, different noise) and fitted
+        // jointly: ω_n within 3 %, τ within 10 ms, VAF > 0.99 over both.
+        let dt = 0.01;
+        let truth = TransferFunction::new(vec![4.0], vec![1.0, 1.6, 4.0], Domain::Continuous)
+            .unwrap()
+            .with_delay(0.1)
+            .unwrap();
+        let mut rng = SplitMix(8);
+        let mut make = |a: f64| {
+            let u = Pulse::new(PulseShape::Step, a, 1.0, 0.5)
+                .unwrap()
+                .generate(6.0, dt)
+                .unwrap()
+                .value;
+            let y: Vec<f64> = simulate_tf(&truth, dt, &u)
+                .unwrap()
+                .iter()
+                .map(|v| v + 0.002 * rng.gaussian())
+                .collect();
+            (u, y)
+        };
+        let (u1, y1) = make(0.2);
+        let (u2, y2) = make(-0.15);
+        let recs = [
+            Segment {
+                input: &u1,
+                output: &y1,
+            },
+            Segment {
+                input: &u2,
+                output: &y2,
+            },
+        ];
+        let fit = fit_tf_time_records(&recs, dt, &TimeFitOptions::default()).unwrap();
+        let wn = fit.tf.den()[2].sqrt();
+        assert!((wn / 2.0 - 1.0).abs() < 0.03, "ω_n = {wn}");
+        assert!(
+            (fit.tf.delay_s() - 0.1).abs() < 0.01,
+            "τ = {}",
+            fit.tf.delay_s()
+        );
+        assert!(fit.vaf > 0.99, "VAF = {}", fit.vaf);
+        let e = fit_tf_time_records(&[], dt, &TimeFitOptions::default()).unwrap_err();
+        assert!(e.to_string().starts_with("records:"), "{e}");
     }
 }

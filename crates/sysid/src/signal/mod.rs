@@ -157,4 +157,16 @@ mod tests {
         assert_eq!(table.n_rows(), 1001);
         assert!(s.to_table("t_s", "s").is_err());
     }
+
+    #[test]
+    fn a_generated_signal_survives_csv() {
+        // Table → CSV text → table keeps every bit (the writer prints shortest round-trip
+        // numbers, `rotorlab_data::csv`).
+        let sweep = TischlerSweep::new(SweepParams::default()).unwrap();
+        let s = sweep.generate(0.01).unwrap();
+        let text = s.to_table("delta", "").unwrap().to_csv_string();
+        let back = rotorlab_data::csv::parse("sweep.csv", &text).unwrap();
+        assert_eq!(back.column("delta").unwrap(), s.value);
+        assert_eq!(back.column("t_s").unwrap(), s.t_s);
+    }
 }
