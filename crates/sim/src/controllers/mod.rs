@@ -12,12 +12,14 @@
 //! Built in: `cascade` (the PX4-style cascade, [`cascade`]), `open_loop`
 //! (replay of a rotor-speed table, [`open_loop`]), and the seed 002 attitude laws
 //! `attitude_pid` and `feedback_linearisation` and seed 000's `pd_position` ([`euler`]),
-//! and seed 001's `trc` and `dynamic_inversion` for identified vehicles ([`trc`]).
+//! seed 001's `trc` and `dynamic_inversion` for identified vehicles ([`trc`]), and seed
+//! 002's `testbed_feedback_linearisation` on the gimbal testbed ([`testbed_fl`]).
 
 pub mod cascade;
 pub mod cascade_check;
 pub mod euler;
 pub mod open_loop;
+pub mod testbed_fl;
 pub mod trc;
 
 use std::fmt::Debug;
@@ -44,6 +46,9 @@ pub struct ControllerContext<'a> {
     /// airframe); its channels' stick mappings are what an RC-commanding controller
     /// inverts.
     pub identified: Option<&'a rotorlab_vehicle::identified::IdentifiedVehicle>,
+    /// The gimbal testbed flown, when the plant is one (`vehicle` is then the vehicle
+    /// in the gimbal).
+    pub testbed: Option<&'a rotorlab_vehicle::GimbalTestbed>,
 }
 
 /// A validated controller configuration, ready to build controllers.
@@ -129,6 +134,7 @@ impl Registry {
                 &euler::PdPositionKind,
                 &trc::TrcKind,
                 &trc::DynInvKind,
+                &testbed_fl::TestbedFlKind,
             ],
         }
     }
@@ -231,6 +237,7 @@ pub fn check_vehicle_controller_defaults(vehicle: &VehicleParams, g_m_s2: f64) -
         base_dir: Path::new("."),
         starts_on_ground: false,
         identified: None,
+        testbed: None,
     };
     match cascade::CascadeKind.configure(&ctx, &toml::Table::new()) {
         Ok(_) => Vec::new(),

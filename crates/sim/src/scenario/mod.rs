@@ -466,6 +466,7 @@ impl Scenario {
             base_dir,
             starts_on_ground: !airborne && v0 == nalgebra::Vector3::zeros(),
             identified: plant.identified(),
+            testbed: plant.testbed(),
         };
         let controller = match registry.configure(&ctx, &file.controller) {
             Ok(c) => Some(c),

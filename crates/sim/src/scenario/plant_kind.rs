@@ -44,6 +44,15 @@ impl PlantKind {
         }
     }
 
+    /// The gimbal testbed, if this is one.
+    #[must_use]
+    pub fn testbed(&self) -> Option<&GimbalTestbed> {
+        match self {
+            Self::Testbed(t) => Some(t),
+            Self::Rotor | Self::Identified(_) => None,
+        }
+    }
+
     /// What the plant's inputs are, for messages.
     #[must_use]
     pub fn inputs_described(&self) -> &'static str {
