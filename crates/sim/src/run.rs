@@ -111,6 +111,26 @@ pub fn log_columns(s: &Scenario) -> Vec<String> {
     log_layout(s).names()
 }
 
+/// The allocation pseudo-inverse of the scenario's vehicle when an injection adds a
+/// wrench, else `None`.
+fn wrench_map(s: &Scenario) -> Result<Option<nalgebra::SMatrix<f64, MAX_ROTORS, 4>>, SimError> {
+    use crate::injection::InjectionPoint;
+    if !s
+        .injections
+        .iter()
+        .any(|i| matches!(i.point, InjectionPoint::Wrench(_)))
+    {
+        return Ok(None);
+    }
+    let a = Allocator::new(&crate::scenario::mixer_config(&s.vehicle)).map_err(|e| {
+        SimError::Controller {
+            source_name: s.source_name.clone(),
+            message: e.to_string(),
+        }
+    })?;
+    Ok(Some(*a.pseudo_inverse()))
+}
+
 /// One delay line per input of `plant` when any input is delayed (delays rounded to
 /// whole steps of `dt_s`), else `None`.
 fn input_delay_lines<P: Plant>(plant: &P, dt_s: f64) -> Option<Vec<DelayLine<f64>>> {
@@ -174,6 +194,8 @@ pub struct Simulation<'a, P: Plant = VehicleParams> {
     faulted: Option<P>,
     /// Transport delays of the plant's inputs ([`Plant::input_delays_s`]), if any.
     input_delay: Option<Vec<DelayLine<f64>>>,
+    /// The allocation's pseudo-inverse, when a wrench injection needs it.
+    wrench_to_omega_sq: Option<nalgebra::SMatrix<f64, MAX_ROTORS, 4>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -238,6 +260,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
             health: RotorHealth::default(),
             faulted: None,
             input_delay: input_delay_lines(plant, scenario.dt_s),
+            wrench_to_omega_sq: wrench_map(scenario)?,
         })
     }
 
@@ -385,8 +408,33 @@ impl<'a, P: Plant> Simulation<'a, P> {
     /// [`SimError::Controller`] if the controller fails (a broken link);
     /// [`SimError::NonFinite`] if the state diverges.
     pub fn advance(&mut self) -> Result<StepRecord, SimError> {
-        let cmd = self.controller_command()?;
+        let mut cmd = self.controller_command()?;
+        if !self.scenario.injections.is_empty() {
+            self.inject(&mut cmd);
+        }
         self.step_with(&cmd)
+    }
+
+    /// Add the scenario's injections at the current time to `cmd` ([`crate::injection`]).
+    fn inject(&self, cmd: &mut RotorCommand) {
+        use crate::injection::InjectionPoint;
+        let t = self.time();
+        let mut wrench = [0.0; 4];
+        for inj in &self.scenario.injections {
+            match inj.point {
+                InjectionPoint::Input(i) => cmd.omega_rad_s[i] += inj.at(t),
+                InjectionPoint::Wrench(j) => wrench[j] += inj.at(t),
+            }
+        }
+        if let Some(pinv) = &self.wrench_to_omega_sq
+            && wrench.iter().any(|w| *w != 0.0)
+        {
+            let dw = nalgebra::Vector4::from(wrench);
+            let d_sq = pinv * dw;
+            for (w, d) in cmd.omega_rad_s.iter_mut().zip(d_sq.iter()) {
+                *w = (*w * *w + d).max(0.0).sqrt();
+            }
+        }
     }
 
     /// The scenario controller's command for the current step.

@@ -129,6 +129,9 @@ pub struct ScenarioFile {
     /// The position-data failsafe (`crate::failsafe`).
     #[serde(default)]
     pub failsafe: Option<crate::failsafe::FailsafeFile>,
+    /// Test signals added after the controller (`crate::injection`).
+    #[serde(default, rename = "injection")]
+    pub injections: Vec<crate::injection::InjectionFile>,
 }
 
 /// One `[[fault]]`: from `t_s` on, a rotor gives `efficiency` of its thrust and

@@ -7,6 +7,7 @@
 
 mod faults;
 pub mod file;
+mod injection_build;
 mod levels;
 mod plant_kind;
 mod problems;
@@ -102,6 +103,8 @@ pub struct Scenario {
     pub faults: Vec<crate::fault::RotorFault>,
     /// The position-data failsafe (`[failsafe]`), if any.
     pub failsafe: Option<crate::failsafe::Failsafe>,
+    /// Test signals added after the controller (`[[injection]]`).
+    pub injections: Vec<crate::injection::Injection>,
 }
 
 impl Scenario {
@@ -479,6 +482,13 @@ impl Scenario {
                 None
             }
         };
+        let injections = injection_build::injections(
+            &file.injections,
+            &plant.input_labels(&vehicle),
+            &plant,
+            base_dir,
+            &mut p,
+        );
         let plant_warnings = plant_kind::check(
             &plant,
             &file,
@@ -555,6 +565,7 @@ impl Scenario {
             warnings,
             faults,
             failsafe,
+            injections,
         })
     }
 

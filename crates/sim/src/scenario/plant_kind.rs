@@ -53,6 +53,17 @@ impl PlantKind {
         }
     }
 
+    /// Labels of the plant's inputs (`vehicle`: the scenario's rotor vehicle).
+    #[must_use]
+    pub fn input_labels(&self, vehicle: &VehicleParams) -> Vec<String> {
+        use rotorlab_vehicle::Plant;
+        match self {
+            Self::Rotor => vehicle.input_labels(),
+            Self::Identified(v) => v.input_labels(),
+            Self::Testbed(t) => t.input_labels(),
+        }
+    }
+
     /// What the plant's inputs are, for messages.
     #[must_use]
     pub fn inputs_described(&self) -> &'static str {
