@@ -199,6 +199,12 @@ pub fn run_to_summary<S: LogSink + ?Sized>(
                 })?;
             run_plant_to_summary(s, t.as_ref(), x0, sink)
         }
+        crate::scenario::PlantKind::LinearAttitude(l) => {
+            let i = &s.initial;
+            let (roll, pitch, yaw) = euler_zyx_from_quat(&i.q_ned_from_frd);
+            let x0 = l.state_at([roll, pitch, yaw], i.w_frd.into(), i.p_ned);
+            run_plant_to_summary(s, l.as_ref(), x0, sink)
+        }
     }
 }
 

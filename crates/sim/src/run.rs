@@ -96,8 +96,12 @@ pub fn make_sensor(s: &Scenario) -> Box<dyn Sensor> {
 pub fn log_layout(s: &Scenario) -> LogLayout {
     let levels = s.levels();
     let rc = s.plant.identified().is_some();
+    let rotors = matches!(
+        s.plant,
+        crate::scenario::PlantKind::Rotor | crate::scenario::PlantKind::Testbed(_)
+    );
     LogLayout {
-        n_rotors: if rc { 0 } else { s.vehicle.n_rotors() },
+        n_rotors: if rotors { s.vehicle.n_rotors() } else { 0 },
         position: s.has_position_controller(),
         velocity: levels.contains(&rotorlab_control::Level::Velocity),
         rate: levels.contains(&rotorlab_control::Level::Rate),

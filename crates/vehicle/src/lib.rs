@@ -33,6 +33,7 @@ pub mod ground_params;
 pub mod hover;
 pub mod identified;
 pub mod integrate;
+pub mod linear_attitude;
 pub mod param_meta;
 pub mod params;
 mod params_rotor;

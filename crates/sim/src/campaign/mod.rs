@@ -481,6 +481,7 @@ impl VehicleRef {
             .is_some()
             || rotorlab_vehicle::testbed::BUILTIN_TESTBEDS
                 .iter()
+                .chain(rotorlab_vehicle::linear_attitude::BUILTIN_LINEAR)
                 .any(|(n, _)| *n == reference);
         if rotorlab_vehicle::builtin::text(reference).is_some() || builtin_plant {
             Self::Builtin(reference.to_string())

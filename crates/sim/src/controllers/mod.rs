@@ -13,12 +13,14 @@
 //! (replay of a rotor-speed table, [`open_loop`]), and the seed 002 attitude laws
 //! `attitude_pid` and `feedback_linearisation` and seed 000's `pd_position` ([`euler`]),
 //! seed 001's `trc` and `dynamic_inversion` for identified vehicles ([`trc`]), and seed
-//! 002's `testbed_feedback_linearisation` on the gimbal testbed ([`testbed_fl`]).
+//! 002's `testbed_feedback_linearisation` on the gimbal testbed ([`testbed_fl`]), and seed
+//! 004's `state_feedback` on a linear attitude plant ([`state_feedback`]).
 
 pub mod cascade;
 pub mod cascade_check;
 pub mod euler;
 pub mod open_loop;
+pub mod state_feedback;
 pub mod testbed_fl;
 pub mod trc;
 
@@ -28,6 +30,17 @@ use std::sync::Arc;
 
 use rotorlab_control::{ControlError, Controller, Level};
 use rotorlab_vehicle::VehicleParams;
+
+/// What a controller commands ([`ControllerConfig::commands`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Commands {
+    /// Rotor speeds \[rad/s\] (rotor vehicles and the gimbal testbed).
+    RotorSpeeds,
+    /// RC channels \[µs\] (identified vehicles).
+    RcChannels,
+    /// A linear model's own inputs (linear attitude plants).
+    ModelInputs,
+}
 
 /// What a controller kind may use to configure itself.
 #[derive(Debug, Clone, Copy)]
@@ -49,6 +62,8 @@ pub struct ControllerContext<'a> {
     /// The gimbal testbed flown, when the plant is one (`vehicle` is then the vehicle
     /// in the gimbal).
     pub testbed: Option<&'a rotorlab_vehicle::GimbalTestbed>,
+    /// The linear attitude plant flown, when the plant is one.
+    pub linear: Option<&'a rotorlab_vehicle::linear_attitude::LinearAttitude>,
 }
 
 /// A validated controller configuration, ready to build controllers.
@@ -68,10 +83,11 @@ pub trait ControllerConfig: Debug + Send + Sync {
         &[]
     }
 
-    /// Whether the controller commands RC channels in µs (an identified vehicle's
-    /// inputs) rather than rotor speeds.
-    fn commands_rc(&self) -> bool {
-        false
+    /// What the controller's command is: rotor speeds (the default), RC channels in µs
+    /// (an identified vehicle's inputs) or a linear model's inputs. A scenario refuses a
+    /// controller whose commands its plant does not take.
+    fn commands(&self) -> Commands {
+        Commands::RotorSpeeds
     }
 
     /// Whether the controller reports cascade telemetry (`thrust_sp, roll_sp,
@@ -135,6 +151,7 @@ impl Registry {
                 &trc::TrcKind,
                 &trc::DynInvKind,
                 &testbed_fl::TestbedFlKind,
+                &state_feedback::StateFeedbackKind,
             ],
         }
     }
@@ -238,6 +255,7 @@ pub fn check_vehicle_controller_defaults(vehicle: &VehicleParams, g_m_s2: f64) -
         starts_on_ground: false,
         identified: None,
         testbed: None,
+        linear: None,
     };
     match cascade::CascadeKind.configure(&ctx, &toml::Table::new()) {
         Ok(_) => Vec::new(),

@@ -109,8 +109,8 @@ impl ControllerConfig for TrcConfig {
         &[Level::Velocity]
     }
 
-    fn commands_rc(&self) -> bool {
-        true
+    fn commands(&self) -> super::Commands {
+        super::Commands::RcChannels
     }
 }
 
@@ -249,8 +249,8 @@ impl ControllerConfig for DynInvConfig {
         &[Level::Position, Level::Velocity]
     }
 
-    fn commands_rc(&self) -> bool {
-        true
+    fn commands(&self) -> super::Commands {
+        super::Commands::RcChannels
     }
 }
 

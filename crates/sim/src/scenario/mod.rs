@@ -470,6 +470,7 @@ impl Scenario {
             starts_on_ground: !airborne && v0 == nalgebra::Vector3::zeros(),
             identified: plant.identified(),
             testbed: plant.testbed(),
+            linear: plant.linear(),
         };
         let controller = match registry.configure(&ctx, &file.controller) {
             Ok(c) => Some(c),
@@ -492,7 +493,7 @@ impl Scenario {
         let plant_warnings = plant_kind::check(
             &plant,
             &file,
-            controller.as_ref().map(|c| c.commands_rc()),
+            controller.as_ref().map(|c| c.commands()),
             dt,
             &mut p,
         );

@@ -14,11 +14,13 @@ use std::sync::Arc;
 use nalgebra::SMatrix;
 use rotorlab_control::MixerConfig;
 use rotorlab_vehicle::identified::{IdentifiedVehicle, builtin_identified_text, vehicle_kind};
+use rotorlab_vehicle::linear_attitude::{BUILTIN_LINEAR, LinearAttitude};
 use rotorlab_vehicle::testbed::BUILTIN_TESTBEDS;
 use rotorlab_vehicle::testbed::file::GIMBAL_TESTBED_KIND;
 use rotorlab_vehicle::{GimbalTestbed, VehicleParams};
 
 use super::problems::Problems;
+use crate::controllers::Commands;
 use crate::error::SimError;
 
 /// The plant a scenario flies.
@@ -32,6 +34,8 @@ pub enum PlantKind {
     /// The rotor vehicle on the 3-DOF gimbal testbed of seed 002 §3.3 (translation
     /// locked; `Scenario::vehicle` is the vehicle in the gimbal).
     Testbed(Arc<GimbalTestbed>),
+    /// A linear attitude model read from a model file (seed 004 eq. 10).
+    LinearAttitude(Arc<LinearAttitude>),
 }
 
 impl PlantKind {
@@ -40,7 +44,7 @@ impl PlantKind {
     pub fn identified(&self) -> Option<&IdentifiedVehicle> {
         match self {
             Self::Identified(v) => Some(v),
-            Self::Rotor | Self::Testbed(_) => None,
+            Self::Rotor | Self::Testbed(_) | Self::LinearAttitude(_) => None,
         }
     }
 
@@ -49,7 +53,26 @@ impl PlantKind {
     pub fn testbed(&self) -> Option<&GimbalTestbed> {
         match self {
             Self::Testbed(t) => Some(t),
-            Self::Rotor | Self::Identified(_) => None,
+            Self::Rotor | Self::Identified(_) | Self::LinearAttitude(_) => None,
+        }
+    }
+
+    /// The linear attitude plant, if this is one.
+    #[must_use]
+    pub fn linear(&self) -> Option<&LinearAttitude> {
+        match self {
+            Self::LinearAttitude(l) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// What the plant takes as commands.
+    #[must_use]
+    pub fn commands(&self) -> Commands {
+        match self {
+            Self::Rotor | Self::Testbed(_) => Commands::RotorSpeeds,
+            Self::Identified(_) => Commands::RcChannels,
+            Self::LinearAttitude(_) => Commands::ModelInputs,
         }
     }
 
@@ -61,6 +84,7 @@ impl PlantKind {
             Self::Rotor => vehicle.input_labels(),
             Self::Identified(v) => v.input_labels(),
             Self::Testbed(t) => t.input_labels(),
+            Self::LinearAttitude(l) => l.input_labels(),
         }
     }
 
@@ -70,6 +94,7 @@ impl PlantKind {
         match self {
             Self::Rotor | Self::Testbed(_) => "rotor speeds",
             Self::Identified(_) => "RC channel commands (µs)",
+            Self::LinearAttitude(_) => "the linear model's inputs",
         }
     }
 }
@@ -129,7 +154,12 @@ pub fn resolve_plant(
         let t = GimbalTestbed::builtin(reference)?;
         return Ok((t.vehicle().clone(), PlantKind::Testbed(Arc::new(t))));
     }
-    let (source, text, dir) = if let Some(t) = builtin_identified_text(reference) {
+    let builtin_linear = BUILTIN_LINEAR
+        .iter()
+        .find(|(n, _)| *n == reference)
+        .map(|(_, t)| *t);
+    let (source, text, dir) = if let Some(t) = builtin_identified_text(reference).or(builtin_linear)
+    {
         (format!("vehicles/{reference}.toml"), t.to_string(), None)
     } else if rotorlab_vehicle::builtin::text(reference).is_some() {
         return Ok((resolve_vehicle(reference, base_dir)?, PlantKind::Rotor));
@@ -149,13 +179,20 @@ pub fn resolve_plant(
         let t = GimbalTestbed::from_toml_str(&source, &text)?;
         return Ok((t.vehicle().clone(), PlantKind::Testbed(Arc::new(t))));
     }
+    let model_dir = dir.clone().unwrap_or_else(|| base_dir.to_path_buf());
+    if vehicle_kind(&text).as_deref() == Some("linear_attitude") {
+        let read_model =
+            |r: &str| crate::input::read_text(&path_of(r, &model_dir)).map_err(|e| e.to_string());
+        let l = LinearAttitude::from_toml_str(&source, &text, &read_model)?;
+        let airframe = resolve_vehicle(l.airframe(), &model_dir)?;
+        return Ok((airframe, PlantKind::LinearAttitude(Arc::new(l))));
+    }
     if vehicle_kind(&text).as_deref() != Some("identified") {
         return Ok((
             VehicleParams::from_toml_str(&source, &text)?,
             PlantKind::Rotor,
         ));
     }
-    let model_dir = dir.unwrap_or_else(|| base_dir.to_path_buf());
     let read_model =
         |r: &str| crate::input::read_text(&path_of(r, &model_dir)).map_err(|e| e.to_string());
     let v = IdentifiedVehicle::from_toml_str(&source, &text, &read_model)?;
@@ -176,62 +213,76 @@ pub fn mixer_config(vehicle: &VehicleParams) -> MixerConfig {
     }
 }
 
-/// What an identified vehicle cannot do, as problems of the scenario: a controller
-/// that commands rotor speeds (or the other way round), rotor faults, a start that is
-/// not at rest in trim; a warning when an input delay is not a whole number of steps.
+/// What the plant cannot do, as problems of the scenario: a controller whose commands
+/// the plant does not take; for the identified and linear plants rotor faults and a start
+/// that is not at rest (an identified vehicle also starts level); a warning when an input
+/// delay is not a whole number of steps.
 pub(crate) fn check(
     plant: &PlantKind,
     file: &super::file::ScenarioFile,
-    controller_rc: Option<bool>,
+    controller: Option<Commands>,
     dt_s: f64,
     p: &mut Problems,
 ) -> Vec<String> {
     let mut warnings = Vec::new();
-    let v = match (plant, controller_rc) {
-        (PlantKind::Rotor | PlantKind::Testbed(_), Some(true)) => {
-            p.add(
-                "controller.kind",
-                "this controller commands RC channels, but the vehicle takes rotor speeds: fly it on an identified vehicle (e.g. iris-plus-identified)",
-            );
-            return warnings;
+    if let Some(c) = controller
+        && c != plant.commands()
+    {
+        let what = match c {
+            Commands::RotorSpeeds => "rotor speeds",
+            Commands::RcChannels => "RC channels",
+            Commands::ModelInputs => "a linear model's inputs",
+        };
+        let hint = match plant {
+            PlantKind::Identified(_) => "use `trc` or `dynamic_inversion`",
+            PlantKind::LinearAttitude(_) => "use `state_feedback`",
+            PlantKind::Rotor | PlantKind::Testbed(_) => match c {
+                Commands::RcChannels => {
+                    "fly it on an identified vehicle (e.g. iris-plus-identified)"
+                }
+                _ => "fly it on a linear attitude plant (e.g. seed004-attitude)",
+            },
+        };
+        p.add(
+            "controller.kind",
+            format!(
+                "this controller commands {what}, but the vehicle takes {}: {hint}",
+                plant.inputs_described()
+            ),
+        );
+    }
+    if matches!(plant, PlantKind::Rotor | PlantKind::Testbed(_)) {
+        return warnings;
+    }
+    let delays = match plant {
+        PlantKind::Identified(v) => {
+            use rotorlab_vehicle::Plant;
+            v.input_delays_s()
         }
-        (PlantKind::Rotor | PlantKind::Testbed(_), _) => return warnings,
-        (PlantKind::Identified(v), rc) => {
-            if rc == Some(false) {
-                p.add(
-                    "controller.kind",
-                    format!(
-                        "this controller commands rotor speeds, but vehicle `{}` takes {}: use `trc`",
-                        v.vehicle_name(),
-                        plant.inputs_described()
-                    ),
-                );
-            }
-            v
-        }
+        _ => [0.0; rotorlab_vehicle::plant::MAX_INPUTS],
     };
     if !file.faults.is_empty() {
         p.add(
             "fault",
-            "rotor faults need a rotor vehicle; an identified vehicle has no rotors",
+            "rotor faults need a rotor vehicle; this vehicle has no rotors",
         );
     }
     let init = &file.initial;
-    if init.velocity_m_s != [0.0; 3] || init.rates_deg_s != [0.0; 3] {
+    let linear = matches!(plant, PlantKind::LinearAttitude(_));
+    if init.velocity_m_s != [0.0; 3] || (!linear && init.rates_deg_s != [0.0; 3]) {
         p.add(
             "initial",
-            "an identified vehicle starts at rest in trim: velocity_m_s and rates_deg_s must be zero",
+            "this vehicle starts at rest in trim: velocity_m_s and rates_deg_s must be zero",
         );
     }
-    if init.euler_deg[0] != 0.0 || init.euler_deg[1] != 0.0 {
+    if !linear && (init.euler_deg[0] != 0.0 || init.euler_deg[1] != 0.0) {
         p.add(
             "initial.euler_deg",
             "an identified vehicle starts level: only the heading (third entry) may be set",
         );
     }
     if dt_s.is_finite() && dt_s > 0.0 {
-        use rotorlab_vehicle::Plant;
-        for (i, d) in v.input_delays_s().iter().take(4).enumerate() {
+        for (i, d) in delays.iter().take(4).enumerate() {
             let k = d / dt_s;
             if (k - k.round()).abs() > 1e-6 {
                 warnings.push(format!(

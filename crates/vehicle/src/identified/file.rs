@@ -54,6 +54,10 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
         "iris-plus-heave",
         include_str!("../../../../models/iris-plus-heave.toml"),
     ),
+    (
+        "seed004-attitude",
+        include_str!("../../../../models/seed004-attitude.toml"),
+    ),
 ];
 
 /// Names of the built-in identified vehicles.
