@@ -30,6 +30,7 @@ pub mod sensor;
 pub mod setpoints;
 pub mod streams;
 pub mod tune;
+pub mod ulog_export;
 
 pub use error::SimError;
 pub use log::LogTable;

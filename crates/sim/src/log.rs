@@ -47,6 +47,28 @@ impl LogSink for LogTable {
     }
 }
 
+/// Two sinks fed the same rows, the first before the second (a CSV file and a
+/// [`crate::ulog_export::UlogExport`]); the first error stops the row.
+#[derive(Debug, Clone, Default)]
+pub struct Tee<A, B>(pub A, pub B);
+
+impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
+    fn push(&mut self, row: &[f64]) -> Result<(), SimError> {
+        self.0.push(row)?;
+        self.1.push(row)
+    }
+}
+
+/// An optional sink: `None` keeps nothing.
+impl<S: LogSink> LogSink for Option<S> {
+    fn push(&mut self, row: &[f64]) -> Result<(), SimError> {
+        match self {
+            Some(s) => s.push(row),
+            None => Ok(()),
+        }
+    }
+}
+
 /// A log streamed as CSV ([`rotorlab_data::csv::CsvWriter`]); `path` names the file
 /// in errors.
 #[derive(Debug)]
