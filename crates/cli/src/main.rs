@@ -42,7 +42,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scenario file; writes DIR/log.csv and DIR/summary.json.
+    /// Run a scenario file; writes DIR/log.csv and DIR/summary.json (and with --ulog DIR/flight.ulg).
     Simulate {
         /// Scenario file (TOML), e.g. scenarios/iris-step.toml.
         scenario: PathBuf,
@@ -59,6 +59,10 @@ enum Command {
         /// stdout instead of the step table.
         #[arg(long)]
         json: bool,
+        /// Also write DIR/flight.ulg, the run as a PX4 ULog (PX4 topic names and
+        /// units; opens in Flight Review, PlotJuggler, pyulog; see docs/ulog.md).
+        #[arg(long)]
+        ulog: bool,
     },
     /// Draw PNG and SVG figures of a run directory's log.csv into that directory.
     Plot {
@@ -142,7 +146,8 @@ fn run(cli: Cli) -> anyhow::Result<std::process::ExitCode> {
             plot,
             max_log_mb,
             json,
-        } => cmd_simulate::run(&scenario, &out, plot, max_log_mb, json),
+            ulog,
+        } => cmd_simulate::run(&scenario, &out, plot, max_log_mb, json, ulog),
         Command::Plot { dir, width, height } => cmd_plot::run(&dir, width, height),
         Command::Check {
             files,

@@ -19,6 +19,11 @@ pub const PARTIAL_LOG: &str = "log.partial.csv";
 /// The metrics of a diverged run, up to its last finite state (`"outcome": "diverged"`).
 pub const PARTIAL_SUMMARY: &str = "summary.partial.json";
 
+/// The run as a PX4 ULog (`simulate --ulog`).
+pub const ULOG: &str = "flight.ulg";
+/// The ULog of the rows logged before a run failed (`simulate --ulog`).
+pub const PARTIAL_ULOG: &str = "flight.partial.ulg";
+
 /// The figure files `plot` writes.
 pub fn figure_names() -> Vec<String> {
     LOG_FIGURE_STEMS
@@ -30,9 +35,16 @@ pub fn figure_names() -> Vec<String> {
 /// Every file a run or a plot may leave in an output directory: a new set moves
 /// those it does not replace aside, so outputs of two runs never sit together.
 pub fn run_outputs() -> Vec<String> {
-    let mut v: Vec<String> = [LOG, SUMMARY, PARTIAL_LOG, PARTIAL_SUMMARY]
-        .map(String::from)
-        .to_vec();
+    let mut v: Vec<String> = [
+        LOG,
+        SUMMARY,
+        PARTIAL_LOG,
+        PARTIAL_SUMMARY,
+        ULOG,
+        PARTIAL_ULOG,
+    ]
+    .map(String::from)
+    .to_vec();
     v.extend(figure_names());
     v
 }

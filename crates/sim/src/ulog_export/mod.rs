@@ -120,6 +120,7 @@ pub struct UlogExport {
     landed: Option<bool>,
     takeoff_us: u64,
     rows: u64,
+    last_t_s: f64,
 }
 
 impl UlogExport {
@@ -206,6 +207,7 @@ impl UlogExport {
             landed: None,
             takeoff_us: 0,
             rows: 0,
+            last_t_s: 0.0,
         })
     }
 
@@ -235,6 +237,12 @@ impl UlogExport {
     #[must_use]
     pub fn rows(&self) -> u64 {
         self.rows
+    }
+
+    /// Model time of the last row taken \[s\] (0 before the first).
+    #[must_use]
+    pub fn last_t_s(&self) -> f64 {
+        self.last_t_s
     }
 
     /// The ULog file's bytes.
@@ -412,6 +420,7 @@ impl LogSink for UlogExport {
         }
         self.push_row(row)?;
         self.rows += 1;
+        self.last_t_s = row[0];
         Ok(())
     }
 }
