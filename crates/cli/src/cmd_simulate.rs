@@ -50,6 +50,9 @@ pub fn run(
         eprintln!("warning: {}: {w}", scenario.source_name);
     }
     rotorlab_sim::limits::check_log_size(&scenario, max_log_mb)?;
+    if ulog {
+        rotorlab_sim::ulog_export::check_memory(&scenario, max_log_mb)?;
+    }
     // The output directory is checked (a real, writable directory) before the run.
     let set = OutputSet::begin(out)?;
     let log_name = out.join(LOG).display().to_string();

@@ -22,6 +22,10 @@
 //! | `vehicle_status` | armed, offboard, rotary wing; at the first row, then every 1 s |
 //! | `vehicle_land_detected` | from the contact points over the ground plane; at the first row, on a change, every 1 s |
 //!
+//! Memory: the export holds every message until the file is made, so with the file's
+//! bytes at the end it peaks at about [`PEAK_BYTES_PER_MESSAGE`] per message;
+//! [`check_memory`] refuses a run above a limit before it starts.
+//!
 //! Timestamps: `timestamp` = [`START_US`] + model time in µs (rounded), so the log
 //! reads as one that began 1 s after boot; `timestamp_sample` = `timestamp` (the
 //! truth is sampled at the step's time). The header's start time is [`START_US`].
@@ -53,6 +57,51 @@ pub const LANDED_SPEED_M_S: f64 = 0.3;
 pub const SYS_NAME: &str = "rotorlab";
 /// `ver_hw` info of an exported log.
 pub const VER_HW: &str = "ROTORLAB_SIM";
+
+/// Peak memory per message of an export, an upper estimate \[bytes\]: the writer's
+/// entry (40 bytes, up to twice that in its growing list), the message's own
+/// allocation (at most 73 bytes of data, rounded up, with a 16-byte heap header:
+/// 96) and, while the file is made, its bytes (up to 76, twice that in the growing buffer).
+pub const PEAK_BYTES_PER_MESSAGE: u64 = 384;
+
+/// Messages per logged row of a run with `layout`: the topics written at the log
+/// rate (`vehicle_status` and `vehicle_land_detected`, at 1 Hz and on changes, are
+/// counted as one more).
+#[must_use]
+pub fn messages_per_row(layout: &LogLayout) -> u64 {
+    let setpoints = layout.position || layout.velocity;
+    4 + 2 * u64::from(setpoints)
+        + u64::from(layout.position)
+        + u64::from(layout.rate)
+        + u64::from(layout.n_rotors > 0)
+}
+
+/// The export's estimated peak memory for `scenario` \[bytes\].
+#[must_use]
+pub fn estimated_memory_bytes(scenario: &Scenario) -> u64 {
+    let layout = crate::run::log_layout(scenario);
+    crate::limits::log_rows(scenario)
+        .saturating_mul(messages_per_row(&layout))
+        .saturating_mul(PEAK_BYTES_PER_MESSAGE)
+}
+
+/// Refuse a run whose export would hold more than `max_mb` megabytes (10⁶ bytes) in memory.
+///
+/// # Errors
+/// [`SimError::Invalid`] naming the scenario, the estimate and how to lower it.
+pub fn check_memory(scenario: &Scenario, max_mb: f64) -> Result<(), SimError> {
+    let mb = estimated_memory_bytes(scenario) as f64 / 1e6;
+    if mb > max_mb {
+        return Err(SimError::Invalid {
+            source_name: scenario.source_name.clone(),
+            problems: vec![format!(
+                "ULog export: about {mb:.0} MB in memory ({} rows) would exceed the {max_mb} MB limit; lower log.rate_hz or duration_s, raise --max-log-mb, or leave out --ulog",
+                crate::limits::log_rows(scenario)
+            )],
+        });
+    }
+    Ok(())
+}
 
 fn err(e: rotorlab_data::DataError) -> SimError {
     SimError::Io {

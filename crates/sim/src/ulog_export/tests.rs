@@ -258,6 +258,31 @@ fn take_off_is_detected() {
     assert_eq!(*takeoff.last().unwrap(), ts[lift] as f64);
 }
 
+/// The memory estimate counts the topics written per row and refuses above the limit.
+#[test]
+fn memory_estimate_and_limit() {
+    let text = format!("name = \"m\"\n{HEAD}duration_s = 10.0\n{TABLES}");
+    let s = Scenario::from_toml_str("m.toml", &text, Path::new(".")).unwrap();
+    let layout = crate::run::log_layout(&s);
+    // A hovering cascade: attitude, rates, local position, two position setpoint
+    // topics, the attitude setpoint, actuator outputs and one for status and land.
+    assert_eq!(messages_per_row(&layout), 8);
+    let rows = crate::limits::log_rows(&s);
+    assert_eq!(rows, 1002);
+    assert_eq!(
+        estimated_memory_bytes(&s),
+        1002 * 8 * PEAK_BYTES_PER_MESSAGE
+    );
+    assert!(check_memory(&s, 4.0).is_ok());
+    let e = check_memory(&s, 1.0).unwrap_err().to_string();
+    assert!(e.contains("about 3 MB") && e.contains("--ulog"), "{e}");
+    // The file itself is smaller than the estimate.
+    let mut export = UlogExport::new(&s).unwrap();
+    crate::batch::run_to(&s, &mut export).unwrap();
+    let bytes = export.to_bytes().unwrap().len() as u64;
+    assert!(bytes < estimated_memory_bytes(&s) / 3, "{bytes} bytes");
+}
+
 #[test]
 fn timestamps_and_setpoint_quaternions() {
     assert_eq!(UlogExport::timestamp_us(0.0), START_US);
