@@ -138,4 +138,27 @@ mod tests {
         assert_eq!(String::from_utf8(bytes).unwrap(), table.to_csv_string());
         assert_eq!(table.to_csv_string(), "t,x\n0,1.5\n0.1,-2\n");
     }
+
+    /// A tee feeds both sinks the same rows; a row the first refuses never reaches the
+    /// second; an absent optional sink keeps nothing and accepts everything.
+    #[test]
+    fn tee_feeds_both_and_stops_at_the_first_error() {
+        let cols = vec!["t".to_string(), "x".to_string()];
+        let mut tee = Tee(
+            LogTable::new(cols.clone()).unwrap(),
+            Some(LogTable::new(vec!["t".into(), "x".into(), "y".into()]).unwrap()),
+        );
+        assert!(
+            tee.push(&[0.0, 1.0]).is_err(),
+            "the second refuses two values"
+        );
+        assert!(
+            tee.push(&[0.0, 1.0, 2.0]).is_err(),
+            "the first refuses three"
+        );
+        assert_eq!(tee.0.n_rows(), 1);
+        assert_eq!(tee.1.as_ref().map(LogTable::n_rows), Some(0));
+        let mut none: Option<LogTable> = None;
+        assert!(none.push(&[1.0; 7]).is_ok());
+    }
 }
