@@ -4,8 +4,7 @@
 //! [`UlogExport`] is a [`LogSink`]: it takes the rows of the log schema
 //! ([`rotorlab_data::log`]) as the run produces them and turns each into uORB
 //! messages, written by [`rotorlab_data::ulog::UlogWriter`]. The messages are held in
-//! memory until [`UlogExport::to_bytes`] (a ULog is smaller than the CSV log of the
-//! same run, whose size [`crate::limits::check_log_size`] caps).
+//! memory until [`UlogExport::to_bytes`] (see "Memory" below).
 //!
 //! Topics (every one at the log rate unless said otherwise; the full mapping is in
 //! `docs/ulog.md`, "Export from rotorlab simulate"):
