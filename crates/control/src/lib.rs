@@ -45,6 +45,7 @@ pub mod mixer;
 pub mod pd_position;
 pub mod rate_loop;
 pub mod replay;
+pub mod sampled;
 pub mod schedule;
 pub mod takeoff;
 pub mod thrust;

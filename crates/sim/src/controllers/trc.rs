@@ -5,6 +5,7 @@
 //! ```toml
 //! [controller]
 //! kind = "trc"          # defaults below: seed 001 Table 4.3, §4.2, Tables 4.5/4.6
+//! rate_hz = 20.0        # the ground station's loop rate (seed 001 §5.1), command held between
 //! tau_s = 0.7           # command filter time constant [s]
 //! kp_long = 1803.0      # K_P,theta (model units·m/s² per m/s)
 //! ki_long = 127.0       # K_I,theta
@@ -29,6 +30,7 @@
 //! ```toml
 //! [controller]
 //! kind = "dynamic_inversion"   # defaults: Table 4.6 with its swapped columns read back
+//! rate_hz = 20.0               # ground-station loop rate (seed 001 §5.1)
 //! kp_vel_xy = 1.95             # K_P,u [1/s] = 2ζω_n + p with (0.75, 1.2, 0.15)
 //! kp_pos_xy = 0.8325           # K_P,x [1/s²]
 //! ki_pos_xy = 0.084            # K_I,x [1/s³]
@@ -46,6 +48,7 @@ use std::sync::Arc;
 
 use rotorlab_control::dyninv_hold::{DynInvGains, DynInvHold};
 use rotorlab_control::trc::{StickInverse, Trc, TrcController, TrcGains};
+use rotorlab_control::sampled::Sampled;
 use rotorlab_control::{ControlError, Controller, Level};
 use rotorlab_vehicle::identified::{IdentifiedVehicle, PITCH, ROLL};
 use serde::Deserialize;
@@ -59,6 +62,7 @@ pub struct TrcKind;
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 struct TrcFile {
+    rate_hz: f64,
     tau_s: f64,
     kp_long: f64,
     ki_long: f64,
@@ -73,6 +77,7 @@ struct TrcFile {
 impl Default for TrcFile {
     fn default() -> Self {
         Self {
+            rate_hz: 20.0,
             tau_s: 0.7,
             kp_long: 1803.0,
             ki_long: 127.0,
@@ -91,6 +96,7 @@ impl Default for TrcFile {
 pub struct TrcConfig {
     gains: TrcGains,
     sticks: [StickInverse; 4],
+    rate_hz: f64,
 }
 
 impl ControllerConfig for TrcConfig {
@@ -99,10 +105,9 @@ impl ControllerConfig for TrcConfig {
     }
 
     fn build(&self, dt_s: f64) -> Result<Box<dyn Controller>, ControlError> {
-        Ok(Box::new(TrcController::new(
-            Trc::new(self.gains, self.sticks)?,
-            dt_s,
-        )))
+        let k = Sampled::steps_per_update("trc", self.rate_hz, dt_s)?;
+        let inner = TrcController::new(Trc::new(self.gains, self.sticks)?, k as f64 * dt_s);
+        Ok(Box::new(Sampled::new(Box::new(inner), k)))
     }
 
     fn levels(&self) -> &'static [Level] {
@@ -112,6 +117,17 @@ impl ControllerConfig for TrcConfig {
     fn commands(&self) -> super::Commands {
         super::Commands::RcChannels
     }
+}
+
+/// Build once at the scenario's step, so a rate that is not a whole sub-multiple of it is
+/// reported when the scenario loads (`controller.rate_hz`).
+fn check_rate(ctx: &ControllerContext<'_>, config: &dyn ControllerConfig) -> Result<(), Vec<String>> {
+    if ctx.dt_s > 0.0 && ctx.dt_s.is_finite() {
+        config
+            .build(ctx.dt_s)
+            .map_err(|e| vec![format!("controller.rate_hz: {e}")])?;
+    }
+    Ok(())
 }
 
 /// Units per radian of the roll and pitch channels and the four stick inverses.
@@ -187,7 +203,13 @@ impl ControllerKind for TrcKind {
             zdelta_m_s2_per_us: f.zdelta_m_s2_per_us,
         };
         Trc::new(gains, sticks).map_err(|e| vec![format!("controller: {e}")])?;
-        Ok(Arc::new(TrcConfig { gains, sticks }))
+        let config = TrcConfig {
+            gains,
+            sticks,
+            rate_hz: f.rate_hz,
+        };
+        check_rate(ctx, &config)?;
+        Ok(Arc::new(config))
     }
 }
 
@@ -198,6 +220,7 @@ pub struct DynInvKind;
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 struct DynInvFile {
+    rate_hz: f64,
     tau_s: f64,
     kp_vel_xy: f64,
     kp_pos_xy: f64,
@@ -214,6 +237,7 @@ struct DynInvFile {
 impl Default for DynInvFile {
     fn default() -> Self {
         Self {
+            rate_hz: 20.0,
             tau_s: 0.7,
             kp_vel_xy: 1.95,
             kp_pos_xy: 0.8325,
@@ -234,6 +258,7 @@ impl Default for DynInvFile {
 pub struct DynInvConfig {
     gains: DynInvGains,
     sticks: [StickInverse; 4],
+    rate_hz: f64,
 }
 
 impl ControllerConfig for DynInvConfig {
@@ -242,7 +267,9 @@ impl ControllerConfig for DynInvConfig {
     }
 
     fn build(&self, dt_s: f64) -> Result<Box<dyn Controller>, ControlError> {
-        Ok(Box::new(DynInvHold::new(self.gains, self.sticks, dt_s)?))
+        let k = Sampled::steps_per_update("dynamic_inversion", self.rate_hz, dt_s)?;
+        let inner = DynInvHold::new(self.gains, self.sticks, k as f64 * dt_s)?;
+        Ok(Box::new(Sampled::new(Box::new(inner), k)))
     }
 
     fn levels(&self) -> &'static [Level] {
@@ -283,6 +310,12 @@ impl ControllerKind for DynInvKind {
             units_per_rad_pitch: k_pitch,
         };
         DynInvHold::new(gains, sticks, 1e-3).map_err(|e| vec![format!("controller: {e}")])?;
-        Ok(Arc::new(DynInvConfig { gains, sticks }))
+        let config = DynInvConfig {
+            gains,
+            sticks,
+            rate_hz: f.rate_hz,
+        };
+        check_rate(ctx, &config)?;
+        Ok(Arc::new(config))
     }
 }
