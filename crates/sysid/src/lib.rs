@@ -16,6 +16,8 @@
 //! * [`fit`]: transfer function with delay fitted to a frequency response by Tischler's
 //!   cost `J` and Levenberg–Marquardt, giving a [`rotorlab_lti::TransferFunction`] (and a
 //!   model file); the same form fitted to a step response (seed 000 §VI);
+//! * [`log_check`]: whether a flight log can be identified — armed and airborne segments,
+//!   their length against the lowest frequency, input excitation, a coherent octave;
 //! * [`simulate`]: the response of a fitted model to a recorded input, for validation;
 //! * [`physical`]: thrust and torque coefficients from a stand table (seed
 //!   `002_a62f4c029c233bfd.txt` §3.2.2.1, Table 3.1), lift and drag factors (seed
@@ -29,6 +31,7 @@
 pub mod error;
 pub mod fit;
 pub mod freq;
+pub mod log_check;
 pub mod physical;
 pub mod record;
 pub mod signal;
