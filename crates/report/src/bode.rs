@@ -70,6 +70,20 @@ struct BodeFigure {
     phase: Vec<Line>,
     entries: Vec<LegendEntry>,
     legend_px: u32,
+    /// Coherence panel below the phase, when drawn.
+    coherence: Option<Vec<Line>>,
+}
+
+/// The coherence `γ²(ω)` of a measured frequency response (0…1), drawn in a third panel
+/// under the phase by [`plot_bode_with_coherence`] (Bendat & Piersol, *Random Data*, ch. 9).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CoherenceCurve {
+    /// Legend text of the curve it belongs to.
+    pub label: String,
+    /// Frequencies ω \[rad/s\], positive, increasing.
+    pub w_rad_s: Vec<f64>,
+    /// `γ²` at each frequency, within \[0, 1\] (NaN: not estimated, left out).
+    pub coherence: Vec<f64>,
 }
 
 /// Linear interpolation of `ys` over log10 of `ws` at `w`; `None` outside.
@@ -233,7 +247,44 @@ fn build(data: &BodeData, options: &PlotOptions) -> Result<BodeFigure, ReportErr
         phase: phase_lines,
         entries,
         legend_px,
+        coherence: None,
     })
+}
+
+/// The coherence panel's lines: a guide at `threshold` and one line per curve, coloured
+/// after the Bode curve of the same index.
+fn coherence_lines(
+    curves: &[CoherenceCurve],
+    threshold: Option<f64>,
+    w_range: (f64, f64),
+    options: &PlotOptions,
+) -> Result<Vec<Line>, ReportError> {
+    let mut lines = Vec::new();
+    if let Some(g) = threshold.filter(|g| plottable(*g)) {
+        lines.push(Line::guide(vec![vec![(w_range.0, g), (w_range.1, g)]]));
+    }
+    for (i, c) in curves.iter().enumerate() {
+        if c.coherence.len() != c.w_rad_s.len() {
+            return Err(ReportError::LengthMismatch {
+                what: "coherence curve",
+                name: c.label.clone(),
+                len: c.coherence.len(),
+                expected: c.w_rad_s.len(),
+            });
+        }
+        lines.push(Line {
+            label: None,
+            ..Line::solid(
+                c.label.clone(),
+                series_color(i),
+                decimate_runs(
+                    runs(&c.w_rad_s, &c.coherence),
+                    options.max_points_per_series,
+                ),
+            )
+        });
+    }
+    Ok(lines)
 }
 
 impl Figure for BodeFigure {
@@ -241,17 +292,16 @@ impl Figure for BodeFigure {
         let area = style.titled(root, &self.title)?;
         let (w, _) = area.dim_in_pixel();
         let (charts, legend) = area.split_horizontally(w.saturating_sub(self.legend_px));
-        let halves = charts.split_evenly((2, 1));
+        let rows = if self.coherence.is_some() { 3 } else { 2 };
+        let halves = charts.split_evenly((rows, 1));
         for (k, half) in halves.iter().enumerate() {
-            let (y_range, lines, x_desc, y_desc) = if k == 0 {
-                (self.mag_range, &self.mag, None, "magnitude [dB]")
-            } else {
-                (
-                    self.phase_range,
-                    &self.phase,
-                    Some("ω [rad/s]"),
-                    "phase [deg]",
-                )
+            let last = k + 1 == rows;
+            let x_desc = last.then_some("ω [rad/s]");
+            let (y_range, lines, y_desc) = match (k, &self.coherence) {
+                (0, _) => (self.mag_range, &self.mag, "magnitude [dB]"),
+                (1, _) => (self.phase_range, &self.phase, "phase [deg]"),
+                (_, Some(c)) => ((0.0, 1.05), c, "coherence γ²"),
+                (_, None) => continue,
             };
             let mut chart = ChartBuilder::on(half)
                 .margin_top(style.px(8.0))
@@ -294,6 +344,24 @@ pub fn plot_bode(
     write_figure(&fig, stem, options)
 }
 
+/// [`plot_bode`] with a third panel of coherence `γ²` (0…1) under the phase, a thin
+/// guide at `threshold` (e.g. the usable limit 0.6) when given.
+///
+/// Errors: those of [`plot_bode`], and [`ReportError::LengthMismatch`] for a coherence
+/// curve whose vectors differ in length.
+pub fn plot_bode_with_coherence(
+    data: &BodeData,
+    coherence: &[CoherenceCurve],
+    threshold: Option<f64>,
+    stem: &Path,
+    options: &PlotOptions,
+) -> Result<FigureFiles, ReportError> {
+    options.validate()?;
+    let mut fig = build(data, options)?;
+    fig.coherence = Some(coherence_lines(coherence, threshold, fig.w_range, options)?);
+    write_figure(&fig, stem, options)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,5 +372,30 @@ mod tests {
         let v = interp_log(&[1.0, 100.0], &[0.0, -90.0], 10.0).unwrap();
         assert!((v + 45.0).abs() < 1e-12);
         assert!(interp_log(&[1.0, 100.0], &[0.0, -90.0], 1000.0).is_none());
+    }
+
+    #[test]
+    fn coherence_panel_checks_lengths_and_draws_a_guide() {
+        let c = CoherenceCurve {
+            label: "H".into(),
+            w_rad_s: vec![1.0, 2.0, 4.0],
+            coherence: vec![0.2, 0.9, 0.95],
+        };
+        let lines = coherence_lines(
+            std::slice::from_ref(&c),
+            Some(0.6),
+            (1.0, 4.0),
+            &PlotOptions::default(),
+        )
+        .unwrap();
+        // The guide at γ² = 0.6 spans the axis, then the curve with its three points.
+        assert_eq!(lines.len(), 2);
+        assert_eq!(lines[0].runs, vec![vec![(1.0, 0.6), (4.0, 0.6)]]);
+        assert_eq!(lines[1].runs.iter().map(Vec::len).sum::<usize>(), 3);
+        let bad = CoherenceCurve {
+            coherence: vec![0.5],
+            ..c
+        };
+        assert!(coherence_lines(&[bad], None, (1.0, 4.0), &PlotOptions::default()).is_err());
     }
 }

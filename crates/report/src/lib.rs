@@ -7,7 +7,8 @@
 //! * Simulation logs: [`LogTable`] (named columns, the simulator's `log.csv`
 //!   layout) → [`plot_log`] (position, altitude, attitude, rates, rotors,
 //!   3-D path) or [`plot_path3d`] alone.
-//! * Linear analysis: [`BodeData`] → [`plot_bode`], [`NyquistData`] →
+//! * Linear analysis: [`BodeData`] → [`plot_bode`] (with a coherence panel for measured
+//!   responses: [`plot_bode_with_coherence`]), [`NyquistData`] →
 //!   [`plot_nyquist`], [`RootLocusData`] → [`plot_root_locus`],
 //!   [`TimeResponseData`] → [`plot_time_response`].
 //!
@@ -41,7 +42,10 @@ mod series;
 mod style;
 mod timeresp;
 
-pub use bode::{BodeCurve, BodeData, GainMarginMarker, PhaseMarginMarker, plot_bode};
+pub use bode::{
+    BodeCurve, BodeData, CoherenceCurve, GainMarginMarker, PhaseMarginMarker, plot_bode,
+    plot_bode_with_coherence,
+};
 pub use error::ReportError;
 pub use log_figures::{LOG_FIGURE_STEMS, REQUIRED_LOG_COLUMNS, plot_log};
 pub use log_table::LogTable;
