@@ -1,7 +1,8 @@
 //! `rotorlab` — model-based design of multirotors from the command line.
 //!
 //! Subcommands: `simulate`, `plot`, `check`, `vehicle show|list`, `bench`,
-//! `linearize`, `design lqr|dlqr|lqi|place|dyninv`, `analyze`, `tune`, `campaign`.
+//! `linearize`, `design lqr|dlqr|lqi|place|dyninv`, `analyze`, `tune`, `campaign`,
+//! `signal`, `identify freq|tf|step|stand|pendulum`.
 //! Every error is one line on stderr and a non-zero exit status.
 #![deny(missing_docs)]
 
@@ -15,14 +16,19 @@ mod cmd_check;
 mod cmd_design;
 mod cmd_design_dyninv;
 mod cmd_discretize;
+mod cmd_identify;
+mod cmd_identify_phys;
 mod cmd_linearize;
 mod cmd_plot;
+mod cmd_signal;
 mod cmd_simulate;
 mod cmd_tune;
 mod cmd_vehicle;
 mod design_print;
 mod fmt_lti;
 mod gains_io;
+mod identify_plots;
+mod identify_record;
 mod json_out;
 mod model_io;
 mod run_output;
@@ -109,6 +115,17 @@ enum Command {
     /// dispersions) in parallel; writes DIR/runs.csv and DIR/campaign.json.
     /// `campaign merge --out DIR SHARD_DIR...` joins the outputs of `--shard i/n` runs.
     Campaign(cmd_campaign::CampaignArgs),
+    /// Write a test input (sweep, doublet, 3211, step, prbs, multisine) as CSV.
+    Signal {
+        #[command(subcommand)]
+        kind: cmd_signal::SignalCommand,
+    },
+    /// System identification: frequency responses, transfer functions with delay, step
+    /// fits (CSV tables or PX4 flight logs), stand coefficients, pendulum inertias.
+    Identify {
+        #[command(subcommand)]
+        what: cmd_identify::IdentifyCommand,
+    },
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {
         /// Minimum measuring time per benchmark \[s\].
@@ -165,6 +182,8 @@ fn run(cli: Cli) -> anyhow::Result<std::process::ExitCode> {
         Command::Tune(args) => cmd_tune::run(&args),
         Command::Discretize(args) => cmd_discretize::run(&args),
         Command::D2c(args) => cmd_discretize::run_d2c(&args),
+        Command::Signal { kind } => cmd_signal::run(&kind),
+        Command::Identify { what } => cmd_identify::run(&what),
     }
 }
 

@@ -195,6 +195,26 @@ pub fn flight_segment(
     })
 }
 
+/// The lowest frequency a segment of `len_s` seconds resolves, `ω_min = n_p·2π/T`
+/// ([`PERIODS_PER_RECORD`]), when it leaves at least an octave below `omega_max_rad_s`.
+///
+/// # Errors
+/// [`SysidError::Invalid`] with field `log` when `2 ω_min > ω_max`, naming `what` (e.g.
+/// `armed and airborne segment 22.674–23.822 s`).
+pub fn lowest_frequency(what: &str, len_s: f64, omega_max_rad_s: f64) -> Result<f64, SysidError> {
+    crate::error::positive("segment length", len_s)?;
+    let w = PERIODS_PER_RECORD * std::f64::consts::TAU / len_s;
+    if 2.0 * w > omega_max_rad_s {
+        return Err(SysidError::invalid(
+            "log",
+            format!(
+                "the {what} lasts {len_s:.3} s, too short for the lowest frequency: it resolves {w:.3} rad/s at best ({PERIODS_PER_RECORD} periods), less than an octave below {omega_max_rad_s:.3} rad/s"
+            ),
+        ));
+    }
+    Ok(w)
+}
+
 /// How much the input moves (step 4 of the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Excitation {
@@ -393,6 +413,17 @@ mod tests {
         let s = flight_segment(Some(&open), None, span(0.0, 30.0), None).unwrap();
         assert_eq!(s.interval, span(20.0, 30.0));
         assert!(!s.airborne_known);
+    }
+
+    #[test]
+    fn lowest_frequency_leaves_an_octave() {
+        // 4·2π/10 s = 2.513 rad/s; an octave up is 5.03 rad/s.
+        let w = lowest_frequency("segment", 10.0, 20.0).unwrap();
+        assert!((w - 0.8 * std::f64::consts::PI).abs() < 1e-12);
+        let e = lowest_frequency("segment", 10.0, 5.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("too short for the lowest frequency"), "{e}");
     }
 
     #[test]

@@ -1,0 +1,500 @@
+//! `rotorlab signal` and `rotorlab identify` run as the built binary in temporary
+//! directories: a generated sweep through a known model identified back, stand and
+//! pendulum numbers, flag errors (the PX4 logs: `identify_logs.rs`).
+#![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use rotorlab_data::Table;
+use rotorlab_lti::{Complex, Domain, Model, TransferFunction, parse_model_file};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn rotorlab(args: &[&str]) -> Out {
+    let o = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("run rotorlab");
+    Out {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+    }
+}
+
+fn ok(args: &[&str]) -> Out {
+    let o = rotorlab(args);
+    assert_eq!(o.code, 0, "rotorlab {args:?} failed: {}", o.stderr);
+    o
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// `36/(s² + 6s + 36) e^{−0.04 s}` (ω_n = 6 rad/s, ζ = 0.5, 40 ms delay).
+fn plant() -> TransferFunction {
+    TransferFunction::new(vec![36.0], vec![1.0, 6.0, 36.0], Domain::Continuous)
+        .unwrap()
+        .with_delay(0.04)
+        .unwrap()
+}
+
+fn response(tf: &TransferFunction, w: f64) -> Complex {
+    tf.eval_rational(Complex::new(0.0, w)) * Complex::from_polar(1.0, -w * tf.delay_s())
+}
+
+#[test]
+fn a_generated_sweep_through_a_known_model_is_identified() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = dir.path().join("sweep.csv");
+    ok(&[
+        "signal",
+        "sweep",
+        "--omega-min",
+        "0.5",
+        "--omega-max",
+        "25",
+        "--fade-in",
+        "5",
+        "--amplitude",
+        "0.1",
+        "--dt",
+        "0.01",
+        "--duration",
+        "90",
+        "--out",
+        s(&sweep),
+    ]);
+    let t = rotorlab_data::csv::read(&sweep).unwrap();
+    assert_eq!(t.columns(), ["t_s", "sweep"]);
+    assert_eq!(t.n_rows(), 9001);
+    let u = t.column("sweep").unwrap();
+    // The fade-in holds the first 5 s below the amplitude, after it the peak is 0.1 (to 1e-3).
+    let peak = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!((peak - 0.1).abs() < 1e-3, "{peak}");
+    // Output: the plant's response plus white noise at about 20 dB SNR (σ = 10 % of the
+    // output RMS), from a fixed LCG so the test is repeatable.
+    let y = rotorlab_sysid::simulate_tf(&plant(), 0.01, &u).unwrap();
+    let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+    let mut seed = 7u64;
+    let mut noise = || {
+        let mut acc = 0.0;
+        for _ in 0..12 {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            acc += (seed >> 11) as f64 / (1u64 << 53) as f64;
+        }
+        acc - 6.0
+    };
+    let mut rec = Table::new(vec!["t_s".into(), "delta".into(), "rate".into()]).unwrap();
+    for (k, (ui, yi)) in u.iter().zip(&y).enumerate() {
+        rec.push_row(&[k as f64 * 0.01, *ui, yi + 0.1 * rms * noise()]);
+    }
+    let data = dir.path().join("record.csv");
+    std::fs::write(&data, rec.to_csv_string()).unwrap();
+    let out = dir.path().join("id");
+    let o = ok(&[
+        "identify",
+        "tf",
+        s(&data),
+        "--input",
+        "delta",
+        "--output",
+        "rate",
+        "--num",
+        "0",
+        "--den",
+        "2",
+        "--delay-max",
+        "0.1",
+        "--omega-min",
+        "0.4",
+        "--omega-max",
+        "12",
+        "--out",
+        s(&out),
+    ]);
+    // J printed and ≤ 100 (Tischler & Remple's acceptance).
+    let j: f64 = o
+        .stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("J = "))
+        .and_then(|l| l.split_whitespace().next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        j <= 100.0 && o.stdout.contains("(good: J ≤ 100)"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("usable band: "), "{}", o.stdout);
+    for f in ["model.toml", "frf.csv", "fit.png", "fit.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let file = parse_model_file(&std::fs::read_to_string(out.join("model.toml")).unwrap()).unwrap();
+    let Model::Tf(fit) = &file.model else {
+        panic!("model.toml holds {:?}", file.model)
+    };
+    // Over the usable frequencies of frf.csv the fitted response matches the plant within
+    // 1 dB and 5°.
+    let frf = rotorlab_data::csv::read(&out.join("frf.csv")).unwrap();
+    let (w, usable) = (
+        frf.column("omega_rad_s").unwrap(),
+        frf.column("usable").unwrap(),
+    );
+    let mut checked = 0;
+    for (w, _) in w.iter().zip(&usable).filter(|(_, u)| **u == 1.0) {
+        let (a, b) = (response(fit, *w), response(&plant(), *w));
+        let db = 20.0 * (a.norm() / b.norm()).log10();
+        let deg = (a / b).arg().to_degrees();
+        assert!(
+            db.abs() < 1.0 && deg.abs() < 5.0,
+            "ω = {w}: {db} dB, {deg}°"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} usable frequencies");
+    // The model file is one `rotorlab analyze` reads.
+    ok(&["analyze", s(&out.join("model.toml"))]);
+}
+
+#[test]
+fn identify_freq_writes_the_response_and_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = dir.path().join("u.csv");
+    ok(&[
+        "signal",
+        "sweep",
+        "--omega-min",
+        "0.5",
+        "--omega-max",
+        "20",
+        "--dt",
+        "0.02",
+        "--duration",
+        "60",
+        "--name",
+        "u",
+        "--out",
+        s(&sweep),
+    ]);
+    // Output = input delayed by nothing and halved: |H| = −6.02 dB, phase 0, γ² = 1.
+    let t = rotorlab_data::csv::read(&sweep).unwrap();
+    let u = t.column("u").unwrap();
+    let mut rec = Table::new(vec!["t_s".into(), "u".into(), "y".into()]).unwrap();
+    for (k, ui) in u.iter().enumerate() {
+        rec.push_row(&[k as f64 * 0.02, *ui, 0.5 * ui]);
+    }
+    let data = dir.path().join("r.csv");
+    std::fs::write(&data, rec.to_csv_string()).unwrap();
+    let out = dir.path().join("f");
+    let o = ok(&[
+        "identify",
+        "freq",
+        s(&data),
+        "--input",
+        "u",
+        "--output",
+        "y",
+        "--omega-min",
+        "1",
+        "--omega-max",
+        "8",
+        "--points",
+        "20",
+        "--trim",
+        "0",
+        "--out",
+        s(&out),
+    ]);
+    assert!(
+        o.stdout.contains("usable band: 1.0000–8.0000 rad/s"),
+        "{}",
+        o.stdout
+    );
+    let frf = rotorlab_data::csv::read(&out.join("frf.csv")).unwrap();
+    assert_eq!(frf.n_rows(), 20);
+    for (m, p) in frf
+        .column("mag_db")
+        .unwrap()
+        .iter()
+        .zip(frf.column("phase_deg").unwrap())
+    {
+        assert!(
+            (m - 20.0 * 0.5f64.log10()).abs() < 1e-6 && p.abs() < 1e-6,
+            "{m} dB {p}°"
+        );
+    }
+    assert!(out.join("bode.png").is_file() && out.join("bode.svg").is_file());
+}
+
+#[test]
+fn bad_flags_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("x.csv");
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &[
+                "signal",
+                "sweep",
+                "--omega-min",
+                "5",
+                "--omega-max",
+                "2",
+                "--dt",
+                "0.01",
+                "--duration",
+                "10",
+            ],
+            "error: --omega-max: ",
+        ),
+        (
+            &[
+                "signal",
+                "sweep",
+                "--fade-in",
+                "20",
+                "--dt",
+                "0.01",
+                "--duration",
+                "10",
+            ],
+            "error: --fade-in: ",
+        ),
+        (
+            &[
+                "signal",
+                "prbs",
+                "--bits",
+                "30",
+                "--clock",
+                "0.1",
+                "--dt",
+                "0.01",
+                "--duration",
+                "10",
+            ],
+            "error: --bits: ",
+        ),
+        (
+            &[
+                "signal",
+                "doublet",
+                "--width",
+                "0",
+                "--dt",
+                "0.01",
+                "--duration",
+                "10",
+            ],
+            "error: --width: ",
+        ),
+        (
+            &["signal", "step", "--dt", "-1", "--duration", "10"],
+            "error: --dt: ",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut a = args.to_vec();
+        a.extend(["--out", s(&f)]);
+        let o = rotorlab(&a);
+        assert_eq!(o.code, 1, "{a:?}");
+        assert!(o.stderr.starts_with(want), "{a:?}: {}", o.stderr);
+        assert_eq!(o.stderr.lines().count(), 1, "{}", o.stderr);
+    }
+    assert!(!f.exists());
+}
+
+#[test]
+fn pulses_have_their_shapes() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.csv");
+    ok(&[
+        "signal",
+        "3211",
+        "--width",
+        "0.5",
+        "--start",
+        "1",
+        "--amplitude",
+        "2",
+        "--dt",
+        "0.25",
+        "--duration",
+        "6",
+        "--out",
+        s(&f),
+    ]);
+    let t = rotorlab_data::csv::read(&f).unwrap();
+    // 3-2-1-1 of Δt = 0.5 s from 1 s: +2 for 1.5 s, −2 for 1 s, +2, −2 for 0.5 s each, then 0.
+    let want = [
+        0., 0., 0., 0., 2., 2., 2., 2., 2., 2., -2., -2., -2., -2., 2., 2., -2., -2., 0., 0., 0.,
+        0., 0., 0., 0.,
+    ];
+    assert_eq!(t.column("pulse_3211").unwrap(), want);
+}
+
+#[test]
+fn stand_table_gives_coefficients_and_a_fragment() {
+    // Seed 002 Table 3.1 (RPM, thrust, "drag" as torque); ρ = 1.225, d = 0.2413 m.
+    let rows = [
+        (1354.0, 0.000, 0.000),
+        (2009.0, 0.315, 0.025),
+        (2665.0, 1.153, 0.091),
+        (3320.0, 2.088, 0.168),
+        (3975.0, 2.978, 0.229),
+        (4631.0, 3.830, 0.284),
+        (5286.0, 4.850, 0.376),
+        (5941.0, 6.157, 0.503),
+        (6596.0, 7.440, 0.589),
+        (7252.0, 7.895, 0.635),
+        (7907.0, 7.866, 0.614),
+    ];
+    let mut text = String::from("rpm,thrust_n,torque_n_m\n");
+    for (r, t, q) in rows {
+        text.push_str(&format!("{r},{t},{q}\n"));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("stand.csv");
+    std::fs::write(&table, text).unwrap();
+    let frag = dir.path().join("rotor.toml");
+    let o = ok(&[
+        "identify",
+        "stand",
+        s(&table),
+        "--diameter",
+        "0.2413",
+        "--out",
+        s(&frag),
+    ]);
+    // Mean C_T of the seven used rows 0.1533 (sysid's test of Table 3.1, to 5e-4).
+    let c_t: f64 = o
+        .stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("C_T = "))
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((c_t - 0.1533).abs() < 5e-4, "{c_t}");
+    // Thrust statuses of seed 002's rows (sysid's test): PWM 1000 no thrust, 1100 and 1900
+    // outliers, 2000 saturated, the rest used.
+    let thrust: Vec<String> = o
+        .stdout
+        .lines()
+        .skip(1)
+        .take(11)
+        .map(|l| {
+            let f: Vec<&str> = l
+                .split("  ")
+                .map(str::trim)
+                .filter(|f| !f.is_empty())
+                .collect();
+            f[5].to_string()
+        })
+        .collect();
+    let want = [
+        "no thrust",
+        "outlier",
+        "used",
+        "used",
+        "used",
+        "used",
+        "used",
+        "used",
+        "used",
+        "outlier",
+        "saturated",
+    ];
+    assert_eq!(thrust, want, "{}", o.stdout);
+    let v: toml::Table = std::fs::read_to_string(&frag).unwrap().parse().unwrap();
+    let rd = v["rotor_defaults"].as_table().unwrap();
+    let k_t = rd["thrust_coeff_n_per_rad2_s2"].as_float().unwrap();
+    // k_T = C_T ρ d⁴/(4π²) within 3 % (the fits are separate means).
+    let k_from_c = c_t * 1.225 * 0.2413f64.powi(4) / (4.0 * std::f64::consts::PI.powi(2));
+    assert!((k_t / k_from_c - 1.0).abs() < 0.03, "{k_t} vs {k_from_c}");
+    assert!(
+        v["sources"].as_array().unwrap()[0]
+            .as_str()
+            .unwrap()
+            .contains("stand.csv")
+    );
+}
+
+#[test]
+fn pendulum_inertia_and_support() {
+    // Bifilar: I = m g D² T²/(16π² L) with m = 1.2 kg, D = 0.4 m, T = 64.52/50 s, L = 1.17 m.
+    let o = ok(&[
+        "identify",
+        "pendulum",
+        "--mass",
+        "1.2",
+        "--distance",
+        "0.4",
+        "--length",
+        "1.17",
+        "--time",
+        "64.52",
+        "--count",
+        "50",
+        "--support-mass",
+        "0.1",
+        "--support-d-out",
+        "0.2",
+        "--support-d-in",
+        "0.1",
+    ]);
+    let t = 64.52 / 50.0;
+    let i = 1.2 * 9.80665 * 0.16 * t * t / (16.0 * std::f64::consts::PI.powi(2) * 1.17);
+    let support = 0.1 * (0.01 - 0.0025);
+    let got = |key: &str| -> f64 {
+        let l = o.stdout.lines().find(|l| l.starts_with(key)).unwrap();
+        l.rsplit("I = ")
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    // Printed to 7 significant digits: relative 1e-6.
+    assert!((got("bifilar") / i - 1.0).abs() < 1e-6, "{}", o.stdout);
+    assert!(
+        (got("body") / (i - support) - 1.0).abs() < 1e-6,
+        "{}",
+        o.stdout
+    );
+    let e = rotorlab(&[
+        "identify",
+        "pendulum",
+        "--mass",
+        "1",
+        "--distance",
+        "0.4",
+        "--length",
+        "-1",
+        "--period",
+        "1",
+    ]);
+    assert!(
+        e.code == 1 && e.stderr.starts_with("error: --length: "),
+        "{}",
+        e.stderr
+    );
+}
