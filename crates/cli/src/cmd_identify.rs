@@ -100,9 +100,6 @@ fn estimate(a: &FreqArgs) -> anyhow::Result<(Record, FrfEstimate)> {
         bail!("--points: at least 2, found {}", a.points);
     }
     let (rec, w_min, w_max) = load(&a.record, Some(band(a)))?;
-    for n in &rec.notes {
-        eprintln!("{n}");
-    }
     let mut opts = FrfOptions::for_record(rec.len_s())?;
     if let Some(w) = &a.windows {
         let list = crate::cli_util::parse_f64_list("--windows", w)?;
@@ -158,8 +155,7 @@ fn write_frf(dir: &Path, est: &FrfEstimate) -> anyhow::Result<()> {
 
 fn run_freq(a: &FreqArgs) -> anyhow::Result<ExitCode> {
     let (rec, est) = estimate(a)?;
-    let is_log = rec.notes.first().is_some_and(|n| n.contains("data span"));
-    if is_log {
+    if rec.from_log {
         coherent_octave(&est).map_err(|e| anyhow::anyhow!("{}: {}", rec.source, strip_log(&e)))?;
     }
     print_band(&est);

@@ -53,9 +53,6 @@ pub fn run_step(a: &StepArgs) -> anyhow::Result<ExitCode> {
     }
     crate::cli_util::parse_name(&a.name).map_err(|e| anyhow::anyhow!("--name: {e}"))?;
     let (rec, _, _) = load(&a.record, None)?;
-    for n in &rec.notes {
-        eprintln!("{n}");
-    }
     let opts = TimeFitOptions {
         num_degree: a.num,
         den_degree: a.den,

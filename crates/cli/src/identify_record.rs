@@ -47,8 +47,8 @@ pub struct Record {
     pub output: Vec<f64>,
     /// Times of the samples \[s\].
     pub t_s: Vec<f64>,
-    /// What was checked on the way (printed).
-    pub notes: Vec<String>,
+    /// Whether it came from a flight log (whose estimate must hold a coherent octave).
+    pub from_log: bool,
 }
 
 impl Record {
@@ -148,10 +148,11 @@ fn from_csv(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Record
         max_gap_s: Some(10.0 * dt),
     };
     let mut uniform = resample(&keep, &args.time, dt, check).map_err(ctx)?;
-    let mut notes = vec![format!(
-        "{name}: {} rows resampled every {dt} s",
-        table.n_rows()
-    )];
+    eprintln!(
+        "{name}: {} rows resampled every {} s",
+        table.n_rows(),
+        crate::cli_util::fmt_sig(dt, 6)
+    );
     if args.trim > 0.0 {
         uniform = remove_trim(
             &uniform,
@@ -160,7 +161,7 @@ fn from_csv(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Record
             args.trim,
         )
         .map_err(ctx)?;
-        notes.push(format!("trim: mean of the first {} s removed", args.trim));
+        eprintln!("trim: mean of the first {} s removed", args.trim);
     }
     let rec = Record {
         source: name.clone(),
@@ -168,7 +169,7 @@ fn from_csv(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Record
         input: column(&uniform, &args.input).map_err(ctx)?,
         output: column(&uniform, &args.output).map_err(ctx)?,
         t_s: column(&uniform, &args.time).map_err(ctx)?,
-        notes,
+        from_log: false,
     };
     if !freq {
         return Ok((rec, f64::NAN, f64::NAN));
@@ -289,7 +290,7 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
     let refuse = |e: rotorlab_sysid::SysidError| anyhow::anyhow!("{name}: {}", strip_log(&e));
     let seg =
         flight_segment(arming_s.as_ref(), landed_s.as_ref(), span, band.min).map_err(refuse)?;
-    let mut notes = vec![format!(
+    eprintln!(
         "{name}: data span {:.3}–{:.3} s ({:.3} s); armed {}",
         span.start_s,
         span.end_s,
@@ -299,20 +300,20 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
             .map(|a| format!("{:.3}–{:.3} s", a.start_s, a.end_s))
             .collect::<Vec<_>>()
             .join(", ")
-    )];
+    );
     let what = if seg.airborne_known {
         "armed and airborne segment"
     } else {
-        notes.push("no vehicle_land_detected in the log: airborne taken as armed".into());
+        eprintln!("no vehicle_land_detected in the log: airborne taken as armed");
         "armed segment"
     };
     let iv = seg.interval;
-    notes.push(format!(
+    eprintln!(
         "longest {what}: {:.3}–{:.3} s ({:.3} s)",
         iv.start_s,
         iv.end_s,
         iv.len_s()
-    ));
+    );
     let (t_in, u) = series(&log, &name, "--input", ti, fi)?;
     let (t_out, y) = series(&log, &name, "--output", to, fo)?;
     let dt = match args.dt {
@@ -353,13 +354,13 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
     }
     if freq {
         let e = excitation(&input, dt, w_min, w_max).map_err(refuse)?;
-        notes.push(format!(
+        eprintln!(
             "excitation of {}: detrended RMS {:.3e}, {:.1} times its noise, {:.0} % of its power in {w_min:.3}–{w_max:.3} rad/s",
             args.input,
             e.rms,
             e.snr,
             100.0 * e.band_fraction
-        ));
+        );
         check_excitation(&args.input, &e, (w_min, w_max)).map_err(refuse)?;
     }
     let rec = Record {
@@ -368,7 +369,7 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
         input,
         output,
         t_s: times,
-        notes,
+        from_log: true,
     };
     Ok((rec, w_min, w_max))
 }

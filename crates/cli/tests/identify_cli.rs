@@ -498,3 +498,83 @@ fn pendulum_inertia_and_support() {
         e.stderr
     );
 }
+
+#[test]
+fn a_step_response_is_fitted_in_the_time_domain() {
+    // A 0.2 step at 1 s into 4/(s² + 1.6s + 4) e^{−0.1 s} (ω_n = 2 rad/s, ζ = 0.4), 1 %
+    // noise: seed 000 §VI judges such fits by transient, overshoot and steady state.
+    let dir = tempfile::tempdir().unwrap();
+    let step = dir.path().join("step.csv");
+    ok(&[
+        "signal",
+        "step",
+        "--amplitude",
+        "0.2",
+        "--start",
+        "1",
+        "--dt",
+        "0.01",
+        "--duration",
+        "12",
+        "--out",
+        s(&step),
+    ]);
+    let u = rotorlab_data::csv::read(&step)
+        .unwrap()
+        .column("step")
+        .unwrap();
+    let truth = TransferFunction::new(vec![4.0], vec![1.0, 1.6, 4.0], Domain::Continuous)
+        .unwrap()
+        .with_delay(0.1)
+        .unwrap();
+    let y = rotorlab_sysid::simulate_tf(&truth, 0.01, &u).unwrap();
+    let mut seed = 3u64;
+    let mut rec = Table::new(vec!["t_s".into(), "u".into(), "y".into()]).unwrap();
+    for (k, (ui, yi)) in u.iter().zip(&y).enumerate() {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        let n = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.004 * 3f64.sqrt();
+        rec.push_row(&[k as f64 * 0.01, *ui, yi + n]);
+    }
+    let data = dir.path().join("r.csv");
+    std::fs::write(&data, rec.to_csv_string()).unwrap();
+    let out = dir.path().join("s");
+    let o = ok(&[
+        "identify",
+        "step",
+        s(&data),
+        "--input",
+        "u",
+        "--output",
+        "y",
+        "--trim",
+        "0",
+        "--out",
+        s(&out),
+    ]);
+    let vaf: f64 = o
+        .stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("VAF = "))
+        .and_then(|l| l.split(',').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(vaf > 0.99, "{}", o.stdout);
+    let file = parse_model_file(&std::fs::read_to_string(out.join("model.toml")).unwrap()).unwrap();
+    let Model::Tf(fit) = &file.model else {
+        panic!("model.toml holds {:?}", file.model)
+    };
+    // ω_n, ζ, gain and τ within 3 %, 5 %, 2 % and 10 ms (sysid's own tolerances).
+    let (num, den) = (fit.num(), fit.den());
+    let (a1, a2) = (den[1] / den[0], den[2] / den[0]);
+    let wn = a2.sqrt();
+    let zeta = a1 / (2.0 * wn);
+    let gain = num[num.len() - 1] / den[2];
+    assert!((wn / 2.0 - 1.0).abs() < 0.03, "ω_n {wn}");
+    assert!((zeta / 0.4 - 1.0).abs() < 0.05, "ζ {zeta}");
+    assert!((gain - 1.0).abs() < 0.02, "gain {gain}");
+    assert!((fit.delay_s() - 0.1).abs() < 0.01, "τ {}", fit.delay_s());
+    assert!(out.join("step.png").is_file() && out.join("step.svg").is_file());
+}
