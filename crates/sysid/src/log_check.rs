@@ -416,6 +416,48 @@ mod tests {
     }
 
     #[test]
+    fn a_coherent_octave_is_required() {
+        use crate::freq::{FrfOptions, estimate_frf};
+        use crate::testutil::SplitMix;
+        // White input over 120 s at 100 Hz; an output equal to the input is coherent over the
+        // whole 0.5–20 rad/s (γ² = 1), an independent output nowhere (γ²_debiased < 0.6).
+        let mut r = SplitMix(5);
+        let u: Vec<f64> = (0..12_000).map(|_| r.gaussian()).collect();
+        let v: Vec<f64> = (0..12_000).map(|_| r.gaussian()).collect();
+        let opts = FrfOptions {
+            omega_min_rad_s: 0.5,
+            omega_max_rad_s: 20.0,
+            n_points: 30,
+            ..FrfOptions::for_record(120.0).unwrap()
+        };
+        let same = estimate_frf(
+            &[Segment {
+                input: &u,
+                output: &u,
+            }],
+            0.01,
+            &opts,
+        )
+        .unwrap();
+        let (lo, hi) = coherent_octave(&same).unwrap();
+        assert!(
+            (lo - 0.5).abs() < 1e-9 && (hi - 20.0).abs() < 1e-9,
+            "{lo} {hi}"
+        );
+        let none = estimate_frf(
+            &[Segment {
+                input: &u,
+                output: &v,
+            }],
+            0.01,
+            &opts,
+        )
+        .unwrap();
+        let e = coherent_octave(&none).unwrap_err().to_string();
+        assert!(e.starts_with("log: no coherent octave"), "{e}");
+    }
+
+    #[test]
     fn lowest_frequency_leaves_an_octave() {
         // 4·2π/10 s = 2.513 rad/s; an octave up is 5.03 rad/s.
         let w = lowest_frequency("segment", 10.0, 20.0).unwrap();
