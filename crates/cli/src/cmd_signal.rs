@@ -82,7 +82,8 @@ pub enum SignalCommand {
         #[command(flatten)]
         common: Common,
     },
-    /// Schroeder-phased multisine: harmonics k_min…k_max of 1/T, phases −πj(j−1)/N.
+    /// Schroeder-phased multisine: harmonics k_min…k_max of 1/T, each of amplitude A,
+    /// phases −πj(j−1)/N.
     Multisine {
         /// Period T \[s\] (default: --duration).
         #[arg(long, allow_negative_numbers = true)]
