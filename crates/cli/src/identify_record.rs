@@ -17,7 +17,8 @@ use rotorlab_sysid::record::{RecordCheck, column, remove_trim, resample, resampl
 pub struct RecordArgs {
     /// A CSV table (with a time column) or a PX4 flight log (`.ulg`).
     pub data: std::path::PathBuf,
-    /// Input column (CSV) or `topic.field` (ULog), e.g. `vehicle_torque_setpoint.xyz[0]`.
+    /// Input column (CSV) or `topic.field` (ULog; `topic[N].field` for instance N), e.g.
+    /// `vehicle_torque_setpoint.xyz[0]`.
     #[arg(long)]
     pub input: String,
     /// Output column (CSV) or `topic.field` (ULog), e.g. `vehicle_angular_velocity.xyz[0]`.
@@ -195,13 +196,24 @@ pub fn strip_log(e: &rotorlab_sysid::SysidError) -> String {
     }
 }
 
-/// `topic.field` → (topic, field).
-fn split_field<'a>(flag: &str, s: &'a str) -> anyhow::Result<(&'a str, &'a str)> {
-    match s.split_once('.') {
-        Some((t, f)) if !t.is_empty() && !f.is_empty() => Ok((t, f)),
-        _ => bail!(
-            "{flag}: expected `topic.field` for a ULog, e.g. `vehicle_angular_velocity.xyz[0]`, found `{s}`"
-        ),
+/// `topic.field` or `topic[N].field` (multi-instance `N`, default 0) → (topic, N, field).
+fn split_field<'a>(flag: &str, s: &'a str) -> anyhow::Result<(&'a str, u8, &'a str)> {
+    let bad = || {
+        anyhow::anyhow!(
+            "{flag}: expected `topic.field` or `topic[N].field` for a ULog, e.g. `vehicle_angular_velocity.xyz[0]`, found `{s}`"
+        )
+    };
+    let (t, f) = s.split_once('.').ok_or_else(bad)?;
+    if t.is_empty() || f.is_empty() {
+        return Err(bad());
+    }
+    match t.strip_suffix(']').and_then(|t| t.split_once('[')) {
+        Some((topic, id)) if !topic.is_empty() => {
+            let id: u8 = id.parse().map_err(|_| bad())?;
+            Ok((topic, id, f))
+        }
+        Some(_) => Err(bad()),
+        None => Ok((t, 0, f)),
     }
 }
 
@@ -210,11 +222,10 @@ fn series(
     log: &Ulog,
     name: &str,
     flag: &str,
-    topic: &str,
-    field: &str,
+    (topic, id, field): (&str, u8, &str),
 ) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
     let table = log
-        .table(topic, 0)
+        .table(topic, id)
         .map_err(|e| anyhow::anyhow!("{name}: {flag}: {e}"))?;
     let Some(v) = table.column(field) else {
         let fields: Vec<&str> = table
@@ -250,22 +261,23 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
         |n| n.to_string_lossy().into_owned(),
     );
     let log = Ulog::read(&args.data)?;
-    let (ti, fi) = split_field("--input", &args.input)?;
-    let (to, fo) = split_field("--output", &args.output)?;
+    let fin = split_field("--input", &args.input)?;
+    let fout = split_field("--output", &args.output)?;
+    let (ti, to) = (fin.0, fout.0);
     // The span of the periodic topics (not Ulog::duration_s: a logged text message can be
     // stamped far later than the recording).
-    let stamps = |flag: &str, topic: &str| -> anyhow::Result<(f64, f64)> {
-        match log.timestamps_us(topic, 0) {
+    let stamps = |flag: &str, (topic, id, _): (&str, u8, &str)| -> anyhow::Result<(f64, f64)> {
+        match log.timestamps_us(topic, id) {
             Some(t) if t.len() >= 8 => Ok((t[0] as f64 * 1e-6, t[t.len() - 1] as f64 * 1e-6)),
             Some(t) => bail!(
                 "{name}: {flag}: topic `{topic}` has {} messages, at least 8 needed",
                 t.len()
             ),
-            None => bail!("{name}: {flag}: the log has no topic `{topic}` (multi_id 0)"),
+            None => bail!("{name}: {flag}: the log has no topic `{topic}` with multi_id {id}"),
         }
     };
-    let (a_in, b_in) = stamps("--input", ti)?;
-    let (a_out, b_out) = stamps("--output", to)?;
+    let (a_in, b_in) = stamps("--input", fin)?;
+    let (a_out, b_out) = stamps("--output", fout)?;
     let span = Interval {
         start_s: a_in.max(a_out),
         end_s: b_in.min(b_out),
@@ -314,8 +326,8 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
         iv.end_s,
         iv.len_s()
     );
-    let (t_in, u) = series(&log, &name, "--input", ti, fi)?;
-    let (t_out, y) = series(&log, &name, "--output", to, fo)?;
+    let (t_in, u) = series(&log, &name, "--input", fin)?;
+    let (t_out, y) = series(&log, &name, "--output", fout)?;
     let dt = match args.dt {
         Some(dt) => check_dt(dt)?,
         None => median_step(&t_out),

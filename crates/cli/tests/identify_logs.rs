@@ -289,6 +289,39 @@ fn a_synthetic_flight_with_a_sweep_is_identified() {
         (wn / 6.0 - 1.0).abs() < 0.03 && (gain - 1.0).abs() < 0.03,
         "ω_n {wn}, gain {gain}"
     );
+    // `identify freq` of the same log (instance 0 named explicitly) prints a usable band
+    // covering 1–12 rad/s at least.
+    let f = dir.path().join("f");
+    let o = rotorlab(&[
+        "identify",
+        "freq",
+        s(&log),
+        "--input",
+        "vehicle_torque_setpoint[0].xyz[0]",
+        "--output",
+        "vehicle_angular_velocity.xyz[0]",
+        "--omega-min",
+        "0.4",
+        "--omega-max",
+        "12",
+        "--out",
+        s(&f),
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let band = o
+        .stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("usable band: "))
+        .unwrap();
+    let (lo, hi) = band
+        .split_once(" rad/s")
+        .unwrap()
+        .0
+        .split_once('–')
+        .unwrap();
+    let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+    assert!(lo <= 1.0 && hi >= 12.0 - 1e-9, "{band}");
+    assert!(f.join("frf.csv").is_file() && f.join("bode.png").is_file());
 }
 
 #[test]
@@ -303,4 +336,20 @@ fn a_flight_never_airborne_is_refused() {
     );
     // Armed 5–105 s, clipped to the data span 0.0025–109.99 s: 100 s.
     assert!(e.contains("ground.ulg: armed for 100.0 s but never airborne (vehicle_land_detected.landed is never 0 while armed)"), "{e}");
+    // A multi-instance the log does not have is named.
+    let o = rotorlab(&[
+        "identify",
+        "freq",
+        s(&log),
+        "--input",
+        "vehicle_torque_setpoint[1].xyz[0]",
+        "--output",
+        "vehicle_angular_velocity.xyz[0]",
+        "--out",
+        s(&dir.path().join("x")),
+    ]);
+    assert_eq!(
+        o.stderr.trim(),
+        "error: ground.ulg: --input: the log has no topic `vehicle_torque_setpoint` with multi_id 1"
+    );
 }
