@@ -94,8 +94,19 @@ fn band(a: &FreqArgs) -> Band {
     }
 }
 
+/// Refuse, before any work, an `--out` that exists and is not a directory (a file, a
+/// symbolic link); an absent one is created only when there is something to write.
+pub fn check_out_dir(dir: &Path) -> anyhow::Result<()> {
+    match std::fs::symlink_metadata(dir) {
+        Ok(m) if m.file_type().is_dir() => Ok(()),
+        Ok(_) => bail!("--out: {} exists and is not a directory", dir.display()),
+        Err(_) => Ok(()),
+    }
+}
+
 /// Load, check and estimate; for a flight log the estimate must hold a coherent octave.
 fn estimate(a: &FreqArgs) -> anyhow::Result<(Record, FrfEstimate)> {
+    check_out_dir(&a.out)?;
     if a.points < 2 {
         bail!("--points: at least 2, found {}", a.points);
     }

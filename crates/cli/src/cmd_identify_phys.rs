@@ -52,6 +52,7 @@ pub fn run_step(a: &StepArgs) -> anyhow::Result<ExitCode> {
         bail!("--delay-max: must be finite and ≥ 0, found {}", a.delay_max);
     }
     crate::cli_util::parse_name(&a.name).map_err(|e| anyhow::anyhow!("--name: {e}"))?;
+    crate::cmd_identify::check_out_dir(&a.out)?;
     let (rec, _, _) = load(&a.record, None)?;
     let opts = TimeFitOptions {
         num_degree: a.num,

@@ -316,6 +316,30 @@ fn bad_flags_are_named() {
         assert_eq!(o.stderr.lines().count(), 1, "{}", o.stderr);
     }
     assert!(!f.exists());
+    // An --out directory that is a file is refused before the record is read.
+    std::fs::write(&f, "x").unwrap();
+    let o = rotorlab(&[
+        "identify",
+        "tf",
+        "missing.csv",
+        "--input",
+        "u",
+        "--output",
+        "y",
+        "--num",
+        "0",
+        "--den",
+        "1",
+        "--out",
+        s(&f),
+    ]);
+    assert_eq!(
+        o.stderr.trim(),
+        format!(
+            "error: --out: {} exists and is not a directory",
+            f.display()
+        )
+    );
 }
 
 #[test]
