@@ -276,17 +276,6 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
             None => bail!("{name}: {flag}: the log has no topic `{topic}` with multi_id {id}"),
         }
     };
-    let (a_in, b_in) = stamps("--input", fin)?;
-    let (a_out, b_out) = stamps("--output", fout)?;
-    let span = Interval {
-        start_s: a_in.max(a_out),
-        end_s: b_in.min(b_out),
-    };
-    if span.len_s() <= 0.0 {
-        bail!(
-            "{name}: `{ti}` ({a_in:.3}–{b_in:.3} s) and `{to}` ({a_out:.3}–{b_out:.3} s) do not overlap"
-        );
-    }
     let arming = state(&log, "vehicle_status", "arming_state");
     let landed = state(&log, "vehicle_land_detected", "landed");
     let arming_s = arming.as_ref().map(|(t, v)| StateSeries {
@@ -300,6 +289,29 @@ fn from_ulog(args: &RecordArgs, band: Band, freq: bool) -> anyhow::Result<(Recor
         value: v,
     });
     let refuse = |e: rotorlab_sysid::SysidError| anyhow::anyhow!("{name}: {}", strip_log(&e));
+    let (a_in, b_in, a_out, b_out) = match (stamps("--input", fin), stamps("--output", fout)) {
+        (Ok(i), Ok(o)) => (i.0, i.1, o.0, o.1),
+        (Err(e), _) | (_, Err(e)) => {
+            // A log that never flew says so before a missing topic is named.
+            if let Some(a) = arming_s.as_ref().filter(|a| a.t_s.len() > 1) {
+                let own = Interval {
+                    start_s: a.t_s[0],
+                    end_s: a.t_s[a.t_s.len() - 1],
+                };
+                flight_segment(Some(a), landed_s.as_ref(), own, None).map_err(refuse)?;
+            }
+            return Err(e);
+        }
+    };
+    let span = Interval {
+        start_s: a_in.max(a_out),
+        end_s: b_in.min(b_out),
+    };
+    if span.len_s() <= 0.0 {
+        bail!(
+            "{name}: `{ti}` ({a_in:.3}–{b_in:.3} s) and `{to}` ({a_out:.3}–{b_out:.3} s) do not overlap"
+        );
+    }
     let seg =
         flight_segment(arming_s.as_ref(), landed_s.as_ref(), span, band.min).map_err(refuse)?;
     eprintln!(

@@ -95,6 +95,19 @@ fn a_log_never_armed_is_refused() {
         "vehicle_attitude.rollspeed",
     );
     assert!(e.starts_with("error: sample.ulg: never armed (vehicle_status.arming_state is 0 throughout 68.9 s): no flight to identify"), "{e}");
+    // The log has no vehicle_angular_velocity; that it never flew is still the reason given
+    // (over vehicle_status's own span).
+    let e = refused(
+        &log,
+        "actuator_controls_0.control[0]",
+        "vehicle_angular_velocity.xyz[0]",
+    );
+    assert!(
+        e.starts_with(
+            "error: sample.ulg: never armed (vehicle_status.arming_state is 0 throughout 68.8 s)"
+        ),
+        "{e}"
+    );
 }
 
 #[test]
