@@ -335,20 +335,6 @@ fn a_synthetic_flight_with_a_sweep_is_identified() {
     let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
     assert!(lo <= 1.0 && hi >= 12.0 - 1e-9, "{band}");
     assert!(f.join("frf.csv").is_file() && f.join("bode.png").is_file());
-}
-
-#[test]
-fn a_flight_never_airborne_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let log = dir.path().join("ground.ulg");
-    synthetic_log(&log, false);
-    let e = refused(
-        &log,
-        "vehicle_torque_setpoint.xyz[0]",
-        "vehicle_angular_velocity.xyz[0]",
-    );
-    // Armed 5–105 s, clipped to the data span 0.0025–109.99 s: 100 s.
-    assert!(e.contains("ground.ulg: armed for 100.0 s but never airborne (vehicle_land_detected.landed is never 0 while armed)"), "{e}");
     // A multi-instance the log does not have is named.
     let o = rotorlab(&[
         "identify",
@@ -363,6 +349,38 @@ fn a_flight_never_airborne_is_refused() {
     ]);
     assert_eq!(
         o.stderr.trim(),
-        "error: ground.ulg: --input: the log has no topic `vehicle_torque_setpoint` with multi_id 1"
+        "error: flight.ulg: --input: the log has no topic `vehicle_torque_setpoint` with multi_id 1"
+    );
+}
+
+#[test]
+fn a_flight_never_airborne_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("ground.ulg");
+    synthetic_log(&log, false);
+    let e = refused(
+        &log,
+        "vehicle_torque_setpoint.xyz[0]",
+        "vehicle_angular_velocity.xyz[0]",
+    );
+    // Armed 5–105 s, clipped to the data span 0.0025–109.99 s: 100 s.
+    assert!(e.contains("ground.ulg: armed for 100.0 s but never airborne (vehicle_land_detected.landed is never 0 while armed)"), "{e}");
+    // Asking for a multi-instance the log does not have still gives the flight's reason.
+    let o = rotorlab(&[
+        "identify",
+        "freq",
+        s(&log),
+        "--input",
+        "vehicle_torque_setpoint[1].xyz[0]",
+        "--output",
+        "vehicle_angular_velocity.xyz[0]",
+        "--out",
+        s(&dir.path().join("x")),
+    ]);
+    assert!(
+        o.stderr
+            .starts_with("error: ground.ulg: armed for 100.0 s but never airborne"),
+        "{}",
+        o.stderr
     );
 }
