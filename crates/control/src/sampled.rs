@@ -16,7 +16,10 @@ pub struct Sampled {
 
 impl std::fmt::Debug for Sampled {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Sampled").field("every", &self.every).field("k", &self.k).finish()
+        f.debug_struct("Sampled")
+            .field("every", &self.every)
+            .field("k", &self.k)
+            .finish()
     }
 }
 
@@ -37,7 +40,11 @@ impl Sampled {
     ///
     /// # Errors
     /// [`ControlError::LoopRate`] unless `1/(rate_hz · dt_s)` is an integer ≥ 1.
-    pub fn steps_per_update(loop_name: &'static str, rate_hz: f64, dt_s: f64) -> Result<u64, ControlError> {
+    pub fn steps_per_update(
+        loop_name: &'static str,
+        rate_hz: f64,
+        dt_s: f64,
+    ) -> Result<u64, ControlError> {
         let ratio = 1.0 / (rate_hz * dt_s);
         let k = ratio.round();
         if !ratio.is_finite() || k < 1.0 || (ratio - k).abs() > 1e-9 * k {

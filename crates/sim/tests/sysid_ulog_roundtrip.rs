@@ -15,22 +15,25 @@ use rotorlab_sysid::signal::{SweepParams, TischlerSweep};
 /// speeds, `vehicle_angular_velocity.xyz[0]`), the estimated p/τ_x is within 1 dB and 5° of
 /// the hover linearisation of the vehicle (wrench inputs through the motor lag,
 /// `rotorlab linearize iris-plus --inputs wrench --rotor-states`) wherever the coherence is
-/// at least 0.9 over 2–30 rad/s, and that band covers more than two octaves. (The bare
-/// rigid body `1/(J_xx s (τ_m s + 1))` is 1.5 dB too high at 2 rad/s: the roll couples into
-/// the lateral motion and its drag.)
+/// at least 0.9 over 2–30 rad/s, and that band covers more than two octaves (the worst
+/// deviation measured, −0.5 dB at 2 rad/s, is the estimator's own bias: the same input
+/// through the exact linear model gives it too). (The bare rigid body with motor lag
+/// `1/(J_xx s (τ_m s + 1))` is exactly what the linearisation gives here.) The log runs at the physics
+/// rate: sampled at 200 Hz, the commanded torque, which changes every 1 ms step, aliases,
+/// and the estimate falls 1.5 dB short at 2 rad/s (measured).
 #[test]
 fn flown_sweep_through_ulog_identifies_the_roll_rate_response() {
     let dir = tempfile::tempdir().unwrap();
     let sweep = TischlerSweep::new(SweepParams {
-        omega_min_rad_s: 1.0,
+        omega_min_rad_s: 0.5,
         omega_max_rad_s: 60.0,
-        t_rec_s: 60.0,
+        t_rec_s: 90.0,
         t_fade_s: 3.0,
         amplitude: 0.05,
         ..SweepParams::default()
     })
     .unwrap()
-    .generate(0.005)
+    .generate(0.001)
     .unwrap();
     std::fs::write(
         dir.path().join("sweep.csv"),
@@ -41,9 +44,9 @@ fn flown_sweep_through_ulog_identifies_the_roll_rate_response() {
 format = "rotorlab-scenario-1"
 name = "roll-sweep"
 vehicle = "iris-plus"
-duration_s = 64.0
+duration_s = 94.0
 [log]
-rate_hz = 200.0
+rate_hz = 1000.0
 [initial]
 position_m = [0.0, 0.0, -5.0]
 [[injection]]
@@ -68,17 +71,25 @@ start_s = 2.0
     let p = rates.column("xyz[0]").unwrap();
     let t0 = t[0];
     let keep: Vec<usize> = (0..t.len())
-        .filter(|&k| t[k] - t0 >= 2.0 && t[k] - t0 < 62.0)
+        .filter(|&k| t[k] - t0 >= 2.0 && t[k] - t0 < 92.0)
         .collect();
     let tau: Vec<f64> = keep
         .iter()
         .map(|&k| (0..n).map(|i| e[(1, i)] * omega[i][k] * omega[i][k]).sum())
         .collect();
     let out: Vec<f64> = keep.iter().map(|&k| p[k]).collect();
-    let mut opts = FrfOptions::for_record(60.0).unwrap();
+    let mut opts = FrfOptions::for_record(90.0).unwrap();
     opts.omega_min_rad_s = 2.0;
     opts.omega_max_rad_s = 30.0;
-    let est = estimate_frf(&[Segment { input: &tau, output: &out }], 0.005, &opts).unwrap();
+    let est = estimate_frf(
+        &[Segment {
+            input: &tau,
+            output: &out,
+        }],
+        0.001,
+        &opts,
+    )
+    .unwrap();
     let lin = linearize_hover(
         &s.vehicle,
         &LinearizeOptions {
@@ -109,7 +120,11 @@ start_s = 2.0
         let g = linearised(w);
         let mag = 20.0 * g.norm().log10();
         let dphase = (est.phase_deg[i] - g.arg().to_degrees() + 540.0).rem_euclid(360.0) - 180.0;
-        assert!((est.mag_db[i] - mag).abs() < 1.0, "{w} rad/s: {} dB vs {mag} dB", est.mag_db[i]);
+        assert!(
+            (est.mag_db[i] - mag).abs() < 1.0,
+            "{w} rad/s: {} dB vs {mag} dB",
+            est.mag_db[i]
+        );
         assert!(dphase.abs() < 5.0, "{w} rad/s: phase off by {dphase} deg");
         checked.push(w);
     }

@@ -47,8 +47,8 @@
 use std::sync::Arc;
 
 use rotorlab_control::dyninv_hold::{DynInvGains, DynInvHold};
-use rotorlab_control::trc::{StickInverse, Trc, TrcController, TrcGains};
 use rotorlab_control::sampled::Sampled;
+use rotorlab_control::trc::{StickInverse, Trc, TrcController, TrcGains};
 use rotorlab_control::{ControlError, Controller, Level};
 use rotorlab_vehicle::identified::{IdentifiedVehicle, PITCH, ROLL};
 use serde::Deserialize;
@@ -121,7 +121,10 @@ impl ControllerConfig for TrcConfig {
 
 /// Build once at the scenario's step, so a rate that is not a whole sub-multiple of it is
 /// reported when the scenario loads (`controller.rate_hz`).
-fn check_rate(ctx: &ControllerContext<'_>, config: &dyn ControllerConfig) -> Result<(), Vec<String>> {
+fn check_rate(
+    ctx: &ControllerContext<'_>,
+    config: &dyn ControllerConfig,
+) -> Result<(), Vec<String>> {
     if ctx.dt_s > 0.0 && ctx.dt_s.is_finite() {
         config
             .build(ctx.dt_s)
