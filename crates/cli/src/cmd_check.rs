@@ -11,6 +11,9 @@ use rotorlab_vehicle::VehicleParams;
 #[derive(Debug, PartialEq, Eq)]
 enum Kind {
     Vehicle,
+    /// A vehicle of another kind (`kind = "identified" | "gimbal_testbed" | "linear_attitude"`,
+    /// docs/vehicle-kinds.md).
+    PlantVehicle,
     Scenario,
     /// LTI model file (`kind = "ss" | "tf" | "zpk"`, `rotorlab_lti::model_file`).
     Model,
@@ -32,13 +35,16 @@ fn kind_from_format(format: &str) -> Result<Kind, String> {
         Ok(Kind::Model)
     } else if format == rotorlab_sim::campaign::file::CAMPAIGN_FORMAT {
         Ok(Kind::Campaign)
+    } else if format == rotorlab_vehicle::testbed::file::TESTBED_FORMAT {
+        Ok(Kind::PlantVehicle)
     } else {
         Err(format!(
-            "format: `{}` is not a format rotorlab knows (\"{}\", \"{}\", \"{}\")",
+            "format: `{}` is not a format rotorlab knows (\"{}\", \"{}\", \"{}\", \"{}\")",
             rotorlab_data::text::one_line(format),
             rotorlab_vehicle::file::VEHICLE_FORMAT,
             rotorlab_control::gains_file::GAINS_FORMAT,
-            rotorlab_sim::campaign::file::CAMPAIGN_FORMAT
+            rotorlab_sim::campaign::file::CAMPAIGN_FORMAT,
+            rotorlab_vehicle::testbed::file::TESTBED_FORMAT
         ))
     }
 }
@@ -60,6 +66,11 @@ fn guess_kind(table: &toml::Table) -> Option<Kind> {
         && ["ss", "tf", "zpk"].contains(&k.as_str())
     {
         return Some(Kind::Model);
+    }
+    if let Some(toml::Value::String(k)) = table.get("kind")
+        && ["identified", "gimbal_testbed", "linear_attitude"].contains(&k.as_str())
+    {
+        return Some(Kind::PlantVehicle);
     }
     if table.contains_key("scenarios") {
         return Some(Kind::Campaign);
@@ -112,6 +123,12 @@ fn check_one(path: &Path, max_log_mb: f64) -> Findings {
             .into(),
             Err(e) => e.problems().into(),
         },
+        Some(Ok(Kind::PlantVehicle)) => {
+            match rotorlab_sim::scenario::resolve_plant(&name, Path::new(".")) {
+                Ok(_) => Findings::default(),
+                Err(e) => vec![rotorlab_data::text::one_line(&e.to_string())].into(),
+            }
+        }
         Some(Ok(Kind::Scenario)) => {
             let base = path.parent().unwrap_or(Path::new("."));
             match Scenario::from_toml_str(&name, &text, base) {

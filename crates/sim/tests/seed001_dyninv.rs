@@ -81,3 +81,33 @@ fn goes_home_while_turning_the_heading() {
     let (x, y) = (col_at(&log, "x", 40.0), col_at(&log, "y", 40.0));
     assert!(x.hypot(y) < 0.15, "{x} {y}");
 }
+
+/// Seed 001 §5.4 (`scenarios/seed001-dyninv-gust.toml`): a 7 m/s fan gust from the
+/// north. "The proportional control stopped the IRIS+ from being blown away" — the
+/// vehicle is carried 0.5–2 m downwind (1.14 m measured) and stopped within 6 s of the
+/// fan starting — "the gain on the integral control of the position loop is too small to
+/// recover the vehicle to its origin in a short time": still more than 0.2 m downwind when
+/// the fan stops (0.38 m measured), back within 0.3 m of the origin 24 s later.
+#[test]
+fn the_fan_gust_is_stopped_but_not_recovered_quickly() {
+    let text = std::fs::read_to_string(root().join("seed001-dyninv-gust.toml")).unwrap();
+    let log = fly(&text);
+    let t = log.column("t").unwrap();
+    let x = log.column("x").unwrap();
+    let (k_min, x_min) = x.iter().enumerate().filter(|(k, _)| t[*k] < 16.0).fold(
+        (0, f64::INFINITY),
+        |(kb, b), (k, v)| if *v < b { (k, *v) } else { (kb, b) },
+    );
+    assert!((-2.0..-0.5).contains(&x_min), "{x_min}");
+    assert!(t[k_min] < 11.0, "furthest downwind at {} s", t[k_min]);
+    assert!(
+        col_at(&log, "x", 16.0) < -0.2,
+        "{}",
+        col_at(&log, "x", 16.0)
+    );
+    assert!(
+        col_at(&log, "x", 40.0).abs() < 0.3,
+        "{}",
+        col_at(&log, "x", 40.0)
+    );
+}
