@@ -21,7 +21,7 @@ fn at(log: &rotorlab_sim::log::LogTable, name: &str, t: f64) -> f64 {
 }
 
 /// The 1 m/s longitudinal step: the velocity follows it with the integrator removing
-/// the error (within 2 % at 15 s after the step; 1.4 % measured, the slow outer-loop
+/// the error (within 2 % at 15 s after the step; 1.5 % measured, the slow outer-loop
 /// pole of Table 4.3, −0.07 1/s), with no lateral or vertical motion (the channels are
 /// decoupled: exactly zero), and back to hover within 1 cm/s 10 s after the stop.
 #[test]
@@ -30,7 +30,7 @@ fn trc_tracks_a_velocity_step_on_the_identified_iris() {
     let log = rotorlab_sim::run(&s).unwrap().log;
     let vx_end = at(&log, "vx", 16.0);
     assert!((vx_end - 1.0).abs() < 0.02, "{vx_end}");
-    // Rise: 90 % of the step within 3.5 s (measured 2.5 s: the 0.7 s command filter,
+    // Rise: 90 % of the step within 3.5 s (measured 2.4 s: the 0.7 s command filter,
     // the 0.175 s delay and the attitude loop).
     assert!(at(&log, "vx", 4.5) > 0.9, "{}", at(&log, "vx", 4.5));
     for name in ["vy", "vz", "roll"] {
