@@ -121,3 +121,46 @@ fn controllers_must_match_the_plant() {
         "{e}"
     );
 }
+
+/// Seed 001 §5 velocity doublets (`scenarios/seed001-doublets.toml`: +A for 2 s, −A for
+/// 2 s, A = 0.5, 2 and 5 m/s). The TRC is nearly linear up to 2 m/s — the first peak is the
+/// same fraction of the command at 0.5 and 2 m/s (within 1 %; 0.88 measured), the reverse
+/// peak within 2 % (0.778 and 0.770: the stick deadband) — and back in
+/// hover (below 5 cm/s) 12 s after each; at 5 m/s the sticks reach their 30° limit and the
+/// reverse half falls short (below 70 % of the small-signal fraction; 0.475 against 0.77
+/// measured).
+#[test]
+fn doublets_are_linear_until_the_sticks_saturate() {
+    let s = Scenario::load(&root().join("seed001-doublets.toml")).unwrap();
+    let log = rotorlab_sim::run(&s).unwrap().log;
+    let t = log.column("t").unwrap();
+    let vx = log.column("vx").unwrap();
+    let window = |t0: f64| -> Vec<(f64, f64)> {
+        t.iter()
+            .zip(&vx)
+            .filter(|(t, _)| **t >= t0 && **t < t0 + 15.0)
+            .map(|(t, v)| (*t, *v))
+            .collect()
+    };
+    let mut ratios = Vec::new();
+    for (a, t0) in [(0.5, 2.0), (2.0, 17.0), (5.0, 32.0)] {
+        let w = window(t0);
+        let peak = w.iter().fold(f64::NEG_INFINITY, |m, (_, v)| m.max(*v)) / a;
+        let trough = w.iter().fold(f64::INFINITY, |m, (_, v)| m.min(*v)) / a;
+        let end = w
+            .iter()
+            .filter(|(t, _)| *t > t0 + 12.0)
+            .fold(0.0_f64, |m, (_, v)| m.max(v.abs()));
+        assert!(end < 0.05, "A = {a}: {end} m/s 12 s after the doublet");
+        ratios.push((peak, trough));
+    }
+    assert!(
+        (ratios[0].0 - ratios[1].0).abs() < 0.01 * ratios[0].0,
+        "{ratios:?}"
+    );
+    assert!(
+        (ratios[0].1 - ratios[1].1).abs() < 0.02 * ratios[0].1.abs(),
+        "{ratios:?}"
+    );
+    assert!(ratios[2].1.abs() < 0.7 * ratios[0].1.abs(), "{ratios:?}");
+}
