@@ -25,6 +25,15 @@ const ALLOWED: &[(&str, &[&str])] = &[
         &["rotorlab-lti", "rotorlab-sim", "rotorlab-data"],
     ),
     (
+        "rotorlab-link",
+        &[
+            "rotorlab-sim",
+            "rotorlab-vehicle",
+            "rotorlab-control",
+            "rotorlab-data",
+        ],
+    ),
+    (
         "rotorlab",
         &[
             "rotorlab-lti",
@@ -34,6 +43,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "rotorlab-sim",
             "rotorlab-report",
             "rotorlab-sysid",
+            "rotorlab-link",
         ],
     ),
 ];

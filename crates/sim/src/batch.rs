@@ -55,7 +55,15 @@ fn pose_columns(r: &Reference, yaw_sp_telemetry: f64) -> [f64; 4] {
     }
 }
 
-fn log_row(row: &mut Vec<f64>, rec: &StepRecord, layout: &LogLayout, controller: &dyn Controller) {
+/// Fill `row` with the log columns of `layout` ([`crate::run::log_layout`]) for one
+/// step record; the controller gives the telemetry columns of a position level.
+/// Shared by the batch run and lockstep drivers (an external autopilot's flight).
+pub fn log_row(
+    row: &mut Vec<f64>,
+    rec: &StepRecord,
+    layout: &LogLayout,
+    controller: &dyn Controller,
+) {
     let st = &rec.truth;
     let q = st.q_ned_from_frd;
     let (roll, pitch, yaw) = euler_zyx_from_quat(&q);
