@@ -1,7 +1,7 @@
 //! `rotorlab` — model-based design of multirotors from the command line.
 //!
 //! Subcommands: `simulate`, `plot`, `check`, `vehicle show|list`, `bench`,
-//! `linearize`, `design lqr|dlqr|lqi|place|dyninv`, `analyze`, `tune`, `campaign`.
+//! `linearize`, `design lqr|dlqr|lqi|place|dyninv`, `analyze`, `tune`, `campaign`, `serve`.
 //! Every error is one line on stderr and a non-zero exit status.
 #![deny(missing_docs)]
 
@@ -17,6 +17,7 @@ mod cmd_design_dyninv;
 mod cmd_discretize;
 mod cmd_linearize;
 mod cmd_plot;
+mod cmd_serve;
 mod cmd_simulate;
 mod cmd_tune;
 mod cmd_vehicle;
@@ -109,6 +110,9 @@ enum Command {
     /// dispersions) in parallel; writes DIR/runs.csv and DIR/campaign.json.
     /// `campaign merge --out DIR SHARD_DIR...` joins the outputs of `--shard i/n` runs.
     Campaign(cmd_campaign::CampaignArgs),
+    /// Serve a scenario's vehicle as the physics of an autopilot's SITL (ArduPilot
+    /// JSON backend); one line per start, restart and idle; `--log DIR` keeps log.csv.
+    Serve(cmd_serve::ServeArgs),
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {
         /// Minimum measuring time per benchmark \[s\].
@@ -163,6 +167,7 @@ fn run(cli: Cli) -> anyhow::Result<std::process::ExitCode> {
         Command::Design { method } => cmd_design::run(&method),
         Command::Analyze(args) => cmd_analyze::run(&args),
         Command::Tune(args) => cmd_tune::run(&args),
+        Command::Serve(args) => cmd_serve::run(&args),
         Command::Discretize(args) => cmd_discretize::run(&args),
         Command::D2c(args) => cmd_discretize::run_d2c(&args),
     }
