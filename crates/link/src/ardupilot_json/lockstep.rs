@@ -295,3 +295,7 @@ impl<'a> Lockstep<'a> {
         &self.sim
     }
 }
+
+#[cfg(test)]
+#[path = "lockstep_tests.rs"]
+mod tests;
