@@ -7,7 +7,8 @@
 //! and idle. With `--log DIR` each run's log streams to a staged `log.csv` and is
 //! committed when the run ends: when the autopilot restarts or goes quiet for
 //! `--idle-timeout-s` seconds, which also ends the command. The first run's log is
-//! `DIR/log.csv`, the run after the k-th restart's `DIR/restart-k/log.csv`. Ctrl-C ends it without writing the log (the
+//! `DIR/log.csv`, the run after the k-th restart's `DIR/restart-k/log.csv`; a run that
+//! fails (the physics diverges, the socket fails) keeps its rows as `log.partial.csv`. Ctrl-C ends it without writing the log (the
 //! run's staged file is left in DIR's staging directory): stop the SITL first.
 
 use std::io::BufWriter;
@@ -22,7 +23,7 @@ use rotorlab_link::ardupilot_json::{Ended, Event, Lockstep, MotorMap, Server, Se
 use rotorlab_sim::Scenario;
 use rotorlab_sim::log::{CsvSink, LogSink, NullSink};
 
-use crate::run_output::{LOG, run_outputs};
+use crate::run_output::{LOG, PARTIAL_LOG, run_outputs};
 
 /// Arguments of `rotorlab serve`.
 #[derive(Debug, clap::Args)]
@@ -61,7 +62,8 @@ impl RunLog {
         Ok(Self { set, sink, name })
     }
 
-    fn commit(self) -> anyhow::Result<()> {
+    /// Flush and sync the staged log; the output set and the rows written.
+    fn close(self) -> anyhow::Result<(OutputSet, u64, String)> {
         let rows = self.sink.rows();
         let file = self
             .sink
@@ -70,8 +72,23 @@ impl RunLog {
             .map_err(|e| e.into_error())
             .with_context(|| self.name.clone())?;
         file.sync_all().with_context(|| self.name.clone())?;
-        self.set.commit(&run_outputs())?;
-        eprintln!("wrote {} ({rows} rows)", self.name);
+        Ok((self.set, rows, self.name))
+    }
+
+    /// Commit the rows so far as `log.partial.csv`; returns its path.
+    fn commit_partial(self) -> anyhow::Result<String> {
+        let (set, _, _) = self.close()?;
+        let dir = set.dir().to_path_buf();
+        std::fs::rename(set.path(LOG), set.path(PARTIAL_LOG))
+            .with_context(|| format!("{}: cannot keep the partial log", dir.display()))?;
+        set.commit(&run_outputs())?;
+        Ok(dir.join(PARTIAL_LOG).display().to_string())
+    }
+
+    fn commit(self) -> anyhow::Result<()> {
+        let (set, rows, name) = self.close()?;
+        set.commit(&run_outputs())?;
+        eprintln!("wrote {name} ({rows} rows)");
         Ok(())
     }
 }
@@ -159,7 +176,17 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
             Some(l) => &mut l.sink,
             None => &mut null,
         };
-        let ended = server.run(sink, &mut |e| print_event(&e, dt))?;
+        let ended = match server.run(sink, &mut |e| print_event(&e, dt)) {
+            Ok(e) => e,
+            Err(e) => {
+                // A diverged run (or a socket failure) keeps the rows logged so far.
+                if let Some(l) = log {
+                    let kept = l.commit_partial()?;
+                    bail!("{e}; kept the rows logged so far in {kept}");
+                }
+                bail!("{e}");
+            }
+        };
         if let Some(l) = log {
             l.commit()?;
         }

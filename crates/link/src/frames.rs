@@ -21,8 +21,10 @@
 //!   attitude `[w, x, y, z]` (body to NED), body rates `rollspeed..yawspeed` FRD, velocity
 //!   NED and the geodetic position. The geodetic position comes from a [`Home`] by a
 //!   **local tangent plane on the WGS-84 ellipsoid** (flat earth with the meridian and
-//!   prime-vertical radii of curvature at the home latitude): exact in its inverse,
-//!   within about 1 m of the ellipsoid for distances up to ~10 km from home.
+//!   prime-vertical radii of curvature at the home latitude): exact in its inverse;
+//!   against the ellipsoid its east error is about `north · east · tan φ / R` (0.16 m
+//!   at 1 km north and 1 km east of a home at 45°), its north error smaller, so it
+//!   suits flights within a few kilometres of home.
 //! - **ENU/FLU** (ROS REP 103, Gazebo): world x east, y north, z up; body x forward,
 //!   y left, z up; [`EnuFluState`].
 //!

@@ -2,7 +2,8 @@
 //! `command_map` (`crates/vehicle/src/rotor.rs`, `CommandMap`).
 //!
 //! ArduCopter drives its motors on the servo outputs SERVO*n* whose function is
-//! Motor*n* (`SERVOn_FUNCTION = 33..36` for motors 1..4, the defaults of SERVO1..4).
+//! Motor*n* (`SERVOn_FUNCTION = 33..36` for motors 1..4, ArduCopter's usual setting of
+//! SERVO1..4).
 //! For the quad X frame (`FRAME_CLASS = 1`, `FRAME_TYPE = 1`; ArduPilot's
 //! `libraries/AP_Motors/AP_MotorsMatrix.cpp`, `setup_quad_matrix`) the motors are:
 //!
