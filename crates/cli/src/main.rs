@@ -2,7 +2,7 @@
 //!
 //! Subcommands: `simulate`, `plot`, `check`, `vehicle show|list`, `bench`,
 //! `linearize`, `design lqr|dlqr|lqi|place|dyninv`, `analyze`, `tune`, `campaign`,
-//! `signal`, `identify freq|tf|step|stand|pendulum`.
+//! `signal`, `identify freq|tf|step|stand|pendulum`, `serve`.
 //! Every error is one line on stderr and a non-zero exit status.
 #![deny(missing_docs)]
 
@@ -21,6 +21,7 @@ mod cmd_identify_phys;
 mod cmd_linearize;
 mod cmd_plot;
 mod cmd_signal;
+mod cmd_serve;
 mod cmd_simulate;
 mod cmd_tune;
 mod cmd_vehicle;
@@ -130,6 +131,9 @@ enum Command {
         #[command(subcommand)]
         what: cmd_identify::IdentifyCommand,
     },
+    /// Serve a scenario's vehicle as the physics of an autopilot's SITL (ArduPilot
+    /// JSON backend); one line per start, restart and idle; `--log DIR` keeps log.csv.
+    Serve(cmd_serve::ServeArgs),
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {
         /// Minimum measuring time per benchmark \[s\].
@@ -185,6 +189,7 @@ fn run(cli: Cli) -> anyhow::Result<std::process::ExitCode> {
         Command::Design { method } => cmd_design::run(&method),
         Command::Analyze(args) => cmd_analyze::run(&args),
         Command::Tune(args) => cmd_tune::run(&args),
+        Command::Serve(args) => cmd_serve::run(&args),
         Command::Discretize(args) => cmd_discretize::run(&args),
         Command::D2c(args) => cmd_discretize::run_d2c(&args),
         Command::Signal { kind } => cmd_signal::run(&kind),
