@@ -37,6 +37,7 @@ pub mod gains;
 pub mod gains_file;
 pub mod gains_flight;
 pub mod gains_meta;
+pub mod gust_kf;
 pub mod heading_frame;
 pub mod interface;
 pub mod lowpass;

@@ -21,6 +21,7 @@
 //! | `vx_sp,vy_sp,vz_sp,yaw_rate_sp` | velocity setpoint, when velocity setpoints are used | m/s, rad/s |
 //! | `p_sp,q_sp,r_sp` | body-rate setpoint, when rate setpoints are used | rad/s |
 //! | `rc_roll_us,rc_pitch_us,rc_throttle_us,rc_yaw_us` | RC channel commands, for a vehicle commanded by RC channels (identified vehicles) | µs |
+//! | `wind_est_x,wind_est_y` | estimated horizontal wind, NED, when a gust estimator runs | m/s |
 //!
 //! The file itself is written and read by [`crate::csv`]; a log's size on disk is
 //! estimated by [`LogLayout::estimated_bytes`].
@@ -91,6 +92,8 @@ pub struct LogLayout {
     pub rate: bool,
     /// Whether the vehicle takes RC channel commands (`rc_roll_us` ... `rc_yaw_us`).
     pub rc: bool,
+    /// Whether a gust estimator runs (`wind_est_x, wind_est_y`).
+    pub gust: bool,
 }
 
 /// The values of one log row, before they are laid out in column order.
@@ -124,6 +127,8 @@ pub struct LogSample<'a> {
     pub rate_sp: Option<[f64; 3]>,
     /// RC channel commands (roll, pitch, throttle, yaw) \[µs\], for an RC-commanded vehicle.
     pub rc_us: Option<[f64; 4]>,
+    /// Estimated horizontal wind, NED \[m/s\].
+    pub wind_est: Option<[f64; 2]>,
 }
 
 const STATE: [(&str, &str); 17] = [
@@ -161,6 +166,7 @@ const VELOCITY_SP: [(&str, &str); 4] = [
     ("yaw_rate_sp", "rad/s"),
 ];
 const RATE_SP: [(&str, &str); 3] = [("p_sp", "rad/s"), ("q_sp", "rad/s"), ("r_sp", "rad/s")];
+const WIND_EST: [(&str, &str); 2] = [("wind_est_x", "m/s"), ("wind_est_y", "m/s")];
 const RC: [(&str, &str); 4] = [
     ("rc_roll_us", "us"),
     ("rc_pitch_us", "us"),
@@ -215,6 +221,9 @@ impl LogLayout {
         if self.rc {
             c.extend(RC.iter().map(spec));
         }
+        if self.gust {
+            c.extend(WIND_EST.iter().map(spec));
+        }
         c
     }
 
@@ -245,6 +254,7 @@ impl LogLayout {
             + if self.velocity { 4 } else { 0 }
             + if self.rate { 3 } else { 0 }
             + if self.rc { 4 } else { 0 }
+            + if self.gust { 2 } else { 0 }
     }
 
     /// Lay `s` out in column order into `row` (cleared first). The rotor slices give
@@ -276,6 +286,9 @@ impl LogLayout {
         if self.rc {
             row.extend_from_slice(&s.rc_us.unwrap_or([f64::NAN; 4]));
         }
+        if self.gust {
+            row.extend_from_slice(&s.wind_est.unwrap_or([f64::NAN; 2]));
+        }
     }
 
     /// Recognise the layout of a log from its header (reader side): the 17 state
@@ -301,6 +314,7 @@ impl LogLayout {
             velocity: names.iter().any(|n| n == "vx_sp"),
             rate: names.iter().any(|n| n == "p_sp"),
             rc: names.iter().any(|n| n == "rc_roll_us"),
+            gust: names.iter().any(|n| n == "wind_est_x"),
         };
         let want = layout.names();
         for (i, w) in want.iter().enumerate() {
@@ -339,6 +353,7 @@ mod tests {
                 velocity: false,
                 rate: false,
                 rc: false,
+                gust: false,
             };
             let names = l.names();
             assert_eq!(names.len(), l.width());
@@ -351,6 +366,7 @@ mod tests {
             velocity: false,
             rate: false,
             rc: false,
+            gust: false,
         };
         let names = l.names();
         assert_eq!(names[17], "omega_1");
@@ -388,6 +404,7 @@ mod tests {
             velocity: true,
             rate: true,
             rc: false,
+            gust: false,
         };
         let mut t = l.table();
         let row: Vec<f64> = (0..l.width())
@@ -414,6 +431,7 @@ mod tests {
             velocity: false,
             rate: false,
             rc: false,
+            gust: false,
         };
         let omega = [1.0, 2.0, 3.0, 4.0, 99.0];
         let s = LogSample {
@@ -430,6 +448,7 @@ mod tests {
             wind_ned: [17.0, 18.0, 19.0],
             velocity_sp: None,
             rc_us: None,
+            wind_est: None,
             rate_sp: None,
         };
         let mut row = Vec::new();

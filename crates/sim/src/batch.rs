@@ -91,6 +91,7 @@ pub fn log_row(
             wind_ned: rec.wind_ned.into(),
             velocity_sp,
             rate_sp,
+            wind_est: rec.wind_est_ned.map(|w| [w.x, w.y]),
             rc_us: layout.rc.then(|| {
                 let u = &rec.omega_cmd_rad_s;
                 [u[0], u[1], u[2], u[3]]

@@ -18,6 +18,7 @@ pub mod disturbance;
 pub mod error;
 pub mod failsafe;
 pub mod fault;
+pub mod gust;
 pub mod injection;
 pub mod input;
 pub mod limits;

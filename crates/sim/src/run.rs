@@ -106,6 +106,7 @@ pub fn log_layout(s: &Scenario) -> LogLayout {
         velocity: levels.contains(&rotorlab_control::Level::Velocity),
         rate: levels.contains(&rotorlab_control::Level::Rate),
         rc,
+        gust: s.gust.is_some(),
     }
 }
 
@@ -166,6 +167,8 @@ pub struct StepRecord {
     pub omega_cmd_rad_s: [f64; MAX_ROTORS],
     /// The wind over the step, NED \[m/s\].
     pub wind_ned: Vector3<f64>,
+    /// The gust estimator's wind, NED \[m/s\], when one runs.
+    pub wind_est_ned: Option<Vector3<f64>>,
 }
 
 /// A scenario in flight: plant state, sensor, controller, schedule and random streams.
@@ -198,6 +201,8 @@ pub struct Simulation<'a, P: Plant = VehicleParams> {
     faulted: Option<P>,
     /// Transport delays of the plant's inputs ([`Plant::input_delays_s`]), if any.
     input_delay: Option<Vec<DelayLine<f64>>>,
+    /// The gust estimator (`[estimator.gust]`), if any.
+    gust: Option<rotorlab_control::gust_kf::GustKf>,
     /// The allocation's pseudo-inverse, when a wrench injection needs it.
     wrench_to_omega_sq: Option<nalgebra::SMatrix<f64, MAX_ROTORS, 4>>,
 }
@@ -208,6 +213,7 @@ struct Pending {
     meas: Measurement,
     reference: Reference,
     env: Environment,
+    wind_est: Option<Vector3<f64>>,
 }
 
 impl<P: Plant> std::fmt::Debug for Simulation<'_, P> {
@@ -265,6 +271,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
             faulted: None,
             input_delay: input_delay_lines(plant, scenario.dt_s),
             wrench_to_omega_sq: wrench_map(scenario)?,
+            gust: scenario.gust.map(rotorlab_control::gust_kf::GustKf::new),
         })
     }
 
@@ -398,11 +405,17 @@ impl<'a, P: Plant> Simulation<'a, P> {
             self.failsafe = Some((t, fs.reference(&meas, hover)));
         }
         let reference = self.failsafe.map_or(reference, |(_, r)| r);
+        let wind_est = self.gust.as_mut().map(|kf| {
+            let (roll, pitch, yaw) =
+                rotorlab_vehicle::frames::euler_zyx_from_quat(&meas.q_ned_from_frd);
+            kf.step(&meas.v_ned, roll, pitch, yaw, s.dt_s)
+        });
         Pending {
             truth,
             meas,
             reference,
             env,
+            wind_est,
         }
     }
 
@@ -497,6 +510,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
             reference: p.reference,
             omega_cmd_rad_s: u,
             wind_ned: p.env.wind_ned,
+            wind_est_ned: p.wind_est,
         };
         if self.crash.is_none()
             && let Some(c) = contact
@@ -571,6 +585,7 @@ impl<'a, P: Plant> Simulation<'a, P> {
             reference: p.reference,
             omega_cmd_rad_s: self.active_plant().clamp_input(&u),
             wind_ned: p.env.wind_ned,
+            wind_est_ned: p.wind_est,
         })
     }
 }

@@ -111,3 +111,37 @@ fn the_fan_gust_is_stopped_but_not_recovered_quickly() {
         col_at(&log, "x", 40.0)
     );
 }
+
+/// Seed 001 §5.4's wind estimate from the tilt and the identified model
+/// (`[estimator.gust]` in `seed001-dyninv-gust.toml`), against the true wind (the
+/// simulated anemometer): while the fan blows (9–15 s) the mean estimate is within
+/// 0.3 m/s of the mean wind (−6.43 against −6.53 m/s measured) and the RMS error on each
+/// axis below 0.5 m/s (0.22 and 0.28 measured, with the Dryden turbulence on top).
+#[test]
+fn the_gust_estimate_follows_the_anemometer() {
+    let text = std::fs::read_to_string(root().join("seed001-dyninv-gust.toml")).unwrap();
+    let log = fly(&text);
+    let t = log.column("t").unwrap();
+    let pick = |name: &str| -> Vec<f64> {
+        let c = log.column(name).unwrap();
+        t.iter()
+            .zip(&c)
+            .filter(|(t, _)| (9.0..15.0).contains(*t))
+            .map(|(_, v)| *v)
+            .collect()
+    };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (wx, ex) = (pick("wind_x"), pick("wind_est_x"));
+    assert!(
+        (mean(&wx) - mean(&ex)).abs() < 0.3,
+        "{} vs {}",
+        mean(&ex),
+        mean(&wx)
+    );
+    for (a, b) in [("wind_x", "wind_est_x"), ("wind_y", "wind_est_y")] {
+        let (w, e) = (pick(a), pick(b));
+        let rms =
+            (w.iter().zip(&e).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / w.len() as f64).sqrt();
+        assert!(rms < 0.5, "{a}: rms error {rms} m/s");
+    }
+}

@@ -129,6 +129,9 @@ pub struct ScenarioFile {
     /// The position-data failsafe (`crate::failsafe`).
     #[serde(default)]
     pub failsafe: Option<crate::failsafe::FailsafeFile>,
+    /// Estimators run beside the controller (`crate::gust`).
+    #[serde(default)]
+    pub estimator: crate::gust::EstimatorFile,
     /// Test signals added after the controller (`crate::injection`).
     #[serde(default, rename = "injection")]
     pub injections: Vec<crate::injection::InjectionFile>,

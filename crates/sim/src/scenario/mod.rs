@@ -105,6 +105,8 @@ pub struct Scenario {
     pub failsafe: Option<crate::failsafe::Failsafe>,
     /// Test signals added after the controller (`[[injection]]`).
     pub injections: Vec<crate::injection::Injection>,
+    /// The gust estimate (`[estimator.gust]`), if any.
+    pub gust: Option<rotorlab_control::gust_kf::GustKfParams>,
 }
 
 impl Scenario {
@@ -490,6 +492,11 @@ impl Scenario {
             base_dir,
             &mut p,
         );
+        let gust = file.estimator.gust.as_ref().and_then(|f| {
+            crate::gust::params(f, &plant, &vehicle, g)
+                .map_err(|e| p.0.extend(e))
+                .ok()
+        });
         let plant_warnings = plant_kind::check(
             &plant,
             &file,
@@ -567,6 +574,7 @@ impl Scenario {
             faults,
             failsafe,
             injections,
+            gust,
         })
     }
 

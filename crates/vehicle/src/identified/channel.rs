@@ -200,6 +200,13 @@ impl Channel {
         dx
     }
 
+    /// The damping of the velocity state, `A[j][j]` \[1/s\] (`X_u`, `Y_v`, `Z_w` of seed 001
+    /// Table 3.1), for a channel with a velocity output.
+    #[must_use]
+    pub fn velocity_damping_per_s(&self) -> Option<f64> {
+        self.velocity.map(|(j, _)| self.a[j][j])
+    }
+
     /// The attitude angle \[rad\] (0 for a channel without one).
     #[must_use]
     pub fn attitude(&self, x: &[f64; MAX_CHANNEL_STATES]) -> f64 {
