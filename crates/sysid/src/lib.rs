@@ -18,7 +18,10 @@
 //!   model file); the same form fitted to a step response (seed 000 §VI);
 //! * [`log_check`]: whether a flight log can be identified — armed and airborne segments,
 //!   their length against the lowest frequency, input excitation, a coherent octave;
+//! * [`pem`]: prediction-error identification of a state-space model in innovation form
+//!   (seed `004_d4713ef186febe84.txt` §3, eq. 8–9);
 //! * [`simulate`]: the response of a fitted model to a recorded input, for validation;
+//! * [`validate`]: NRMSE fit, Theil's inequality coefficient, discrete simulation;
 //! * [`physical`]: thrust and torque coefficients from a stand table (seed
 //!   `002_a62f4c029c233bfd.txt` §3.2.2.1, Table 3.1), lift and drag factors (seed
 //!   `003_b9555e79c69d0d6d.txt` §3.1, §4.1), moments of inertia from pendulum periods
@@ -32,13 +35,16 @@ pub mod error;
 pub mod fit;
 pub mod freq;
 pub mod log_check;
+pub mod pem;
 pub mod physical;
 pub mod record;
 pub mod signal;
 pub mod simulate;
+pub mod validate;
 
 #[cfg(test)]
 mod testutil;
 
 pub use error::SysidError;
 pub use simulate::{simulate_tf, variance_accounted_for};
+pub use validate::{nrmse_fit_percent, simulate_ss, theil_inequality};
