@@ -79,8 +79,8 @@ mod tests {
         let yh: Vec<f64> = y.iter().map(|v| v + 0.5).collect();
         assert!((nrmse_fit_percent(&y, &yh) - 55.278_64).abs() < 1e-4);
         assert_eq!(nrmse_fit_percent(&y, &y), 100.0);
-        // Theil: rms e = 0.5, rms y = √7.5, rms ŷ = √10.5: U = 0.5/(2.7386 + 3.2404) = 0.08363.
-        assert!((theil_inequality(&y, &yh) - 0.083_63).abs() < 1e-5);
+        // Theil: rms e = 0.5, rms y = √7.5, rms ŷ = √10.25: U = 0.5/(2.7386 + 3.2016) = 0.08417.
+        assert!((theil_inequality(&y, &yh) - 0.084_17).abs() < 1e-5);
         assert_eq!(theil_inequality(&y, &y), 0.0);
         // ŷ = −y: U = 1 (the bound).
         let neg: Vec<f64> = y.iter().map(|v| -v).collect();
