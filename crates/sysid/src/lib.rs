@@ -20,6 +20,7 @@
 //!   their length against the lowest frequency, input excitation, a coherent octave;
 //! * [`pem`]: prediction-error identification of a state-space model in innovation form
 //!   (seed `004_d4713ef186febe84.txt` §3, eq. 8–9);
+//! * [`n4sid`]: subspace identification of a discrete MIMO state-space model (N4SID);
 //! * [`simulate`]: the response of a fitted model to a recorded input, for validation;
 //! * [`validate`]: NRMSE fit, Theil's inequality coefficient, discrete simulation;
 //! * [`physical`]: thrust and torque coefficients from a stand table (seed
@@ -35,6 +36,7 @@ pub mod error;
 pub mod fit;
 pub mod freq;
 pub mod log_check;
+pub mod n4sid;
 pub mod pem;
 pub mod physical;
 pub mod record;

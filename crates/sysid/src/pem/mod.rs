@@ -17,4 +17,5 @@ mod predictor;
 mod structure;
 
 pub use estimate::{PemOptions, PemResult, pem, pem_continuous};
+pub(crate) use predictor::check_data;
 pub use structure::{FreeEntry, InnovationModel, Matrix, PemStructure};
