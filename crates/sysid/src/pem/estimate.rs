@@ -237,7 +237,7 @@ pub(crate) fn std_devs(
             .unwrap_or(0);
         SysidError::Fit {
             message: format!(
-                "JᵀJ is singular: {} (or a combination with it) does not affect the prediction errors",
+                "JᵀJ is singular: {} (or a combination with it) does not affect the residuals",
                 names.get(j).map_or("a parameter", String::as_str)
             ),
         }

@@ -17,5 +17,6 @@ mod predictor;
 mod structure;
 
 pub use estimate::{PemOptions, PemResult, pem, pem_continuous};
+pub(crate) use estimate::{jacobian, std_devs};
 pub(crate) use predictor::check_data;
 pub use structure::{FreeEntry, InnovationModel, Matrix, PemStructure};
