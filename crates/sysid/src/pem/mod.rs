@@ -20,3 +20,6 @@ pub use estimate::{PemOptions, PemResult, pem, pem_continuous};
 pub(crate) use estimate::{jacobian, std_devs};
 pub(crate) use predictor::check_data;
 pub use structure::{FreeEntry, InnovationModel, Matrix, PemStructure};
+
+#[cfg(test)]
+mod tests;
