@@ -48,3 +48,24 @@ fn roll_axis_stable_and_fits_validation_data() {
         assert!(fit >= 90.0, "output {i}: {fit}");
     }
 }
+
+#[test]
+fn roll_axis_from_noisy_data() {
+    // The same records with 20 dB SNR output noise (σ = rms/10, ChaCha8 seed 4): order 2 is
+    // still chosen (σ₂/σ₃ = 65) and the model is stable with ≥ 95 % fit on the noise-free
+    // validation outputs (measured 99.2 % and 99.5 %). The oblique projection is
+    // asymptotically unbiased for white output noise (Van Overschee & De Moor ch. 4).
+    let truth = seed004_discrete(1);
+    let u = vec![prbs(10, 0.1, 0.0, 60.0)];
+    let y = common::add_noise(&simulate(&truth, &u), 4);
+    let res = n4sid(&u, &y, DT, &N4sidOptions::default()).unwrap();
+    assert_eq!(res.model.nstates(), 2, "{:?}", &res.singular_values[..4]);
+    assert!(res.stable && !res.stabilized, "{}", res.spectral_radius);
+    let uv = vec![prbs(10, 0.1, 40.0, 30.0)];
+    let yv = simulate(&truth, &uv);
+    let yi = simulate_ss(&res.model, &uv, None).unwrap();
+    for i in 0..2 {
+        let fit = nrmse_fit_percent(&yv[i], &yi[i]);
+        assert!(fit >= 95.0, "output {i}: {fit}");
+    }
+}

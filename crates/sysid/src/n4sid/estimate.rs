@@ -209,12 +209,38 @@ mod tests {
         for k in 1..400 {
             y[k] = 0.9 * y[k - 1] + 0.5 * u[k - 1];
         }
-        let res = n4sid(&[u], &[y], 0.1, &N4sidOptions::default()).unwrap();
+        let res = n4sid(
+            std::slice::from_ref(&u),
+            &[y],
+            0.1,
+            &N4sidOptions::default(),
+        )
+        .unwrap();
         let (a, b, c, _) = res.model.clone().into_matrices();
         assert_eq!(a.nrows(), 1);
         assert!((a[(0, 0)] - 0.9).abs() < 1e-8, "{a}");
         assert!((c[(0, 0)] * b[(0, 0)] / (1.0 - a[(0, 0)]) - 5.0).abs() < 1e-6);
         assert!(res.stable && !res.stabilized);
+        // An unstable system, y(k+1) = 1.05 y(k) + u(k): the shift-invariance A (1.05) is
+        // replaced by the stabilised estimate, whose pole is inside the unit circle; without
+        // `force_stable` the unstable pole is kept (1.05 to 1e-6) and reported.
+        let mut yu = vec![0.0; 200];
+        for k in 1..200 {
+            yu[k] = 1.05 * yu[k - 1] + u[k - 1];
+        }
+        let uu = vec![u[..200].to_vec()];
+        let forced = n4sid(&uu, &[yu.clone()], 0.1, &N4sidOptions::default()).unwrap();
+        assert!(
+            forced.stabilized && forced.stable,
+            "{}",
+            forced.spectral_radius
+        );
+        let kept = N4sidOptions {
+            force_stable: false,
+            ..N4sidOptions::default()
+        };
+        let free = n4sid(&uu, &[yu], 0.1, &kept).unwrap();
+        assert!(!free.stable && (free.spectral_radius - 1.05).abs() < 1e-6);
         let short = n4sid(
             &[vec![0.0; 20]],
             &[vec![0.0; 20]],
