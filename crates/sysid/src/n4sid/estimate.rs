@@ -1,8 +1,8 @@
 //! N4SID estimation of `(A, B, C, D)`: `A`, `C` from the extended observability matrix
-//! (Van Overschee & De Moor 1996, ch. 4 §4.3.2 "algorithm 2": `Γ_i = U₁ S₁^{1/2}`, `C` its
+//! (Van Overschee & De Moor 1996, ch. 4: `Γ_i = U₁ S₁^{1/2}`, `C` its
 //! first block row, `A = Γ̲^† Γ̄` from its shift invariance), then `B`, `D` and `x₀` by linear
 //! least squares on the output `y(k) = C Aᵏ x₀ + Σ_{l<k} C A^{k−1−l} B u(l) + D u(k)`
-//! (Verhaegen & Verdult, *Filtering and System Identification*, 2007, §9.2.4).
+//! (Verhaegen & Verdult, *Filtering and System Identification*, 2007, ch. 9).
 
 use nalgebra::{DMatrix, DVector};
 use rotorlab_lti::{Domain, StateSpace, linalg};

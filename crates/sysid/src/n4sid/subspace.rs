@@ -1,6 +1,6 @@
 //! Block Hankel matrices, the oblique projection and the extended observability matrix
 //! (Van Overschee & De Moor, *Subspace Identification for Linear Systems*, 1996, ch. 2
-//! §2.3 and ch. 4 §4.3, the N4SID weighting `W₁ = I`, `W₂ = I`).
+//! and ch. 4, the N4SID weighting `W₁ = I`, `W₂ = I`).
 
 use nalgebra::DMatrix;
 
@@ -30,8 +30,8 @@ pub(crate) fn right_solve(
 }
 
 /// The oblique projection `O_i = Y_f /_{U_f} W_p` with `W_p = [U_p; Y_p]`: the `W_p` part
-/// `L_w W_p` of the least-squares regression `Y_f ≈ L_w W_p + L_u U_f` (ch. 1 §1.4, eq. 1.7;
-/// ch. 4 Theorem 8), and its left singular vectors and values (descending).
+/// `L_w W_p` of the least-squares regression `Y_f ≈ L_w W_p + L_u U_f` (ch. 1 and
+/// ch. 4), and its left singular vectors and values (descending).
 pub(crate) fn oblique_svd(
     u: &[Vec<f64>],
     y: &[Vec<f64>],

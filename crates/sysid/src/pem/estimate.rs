@@ -1,4 +1,4 @@
-//! Prediction-error estimation (Ljung, *System Identification*, 2nd ed., ch. 7, eq. 7.11–7.12;
+//! Prediction-error estimation (Ljung, *System Identification*, 2nd ed., ch. 7;
 //! seed `004_d4713ef186febe84.txt` §3, eq. 8–9):
 //!
 //! ```text
@@ -6,7 +6,7 @@
 //! ```
 //!
 //! minimised by Levenberg–Marquardt ([`crate::fit::lm`], central-difference Jacobian). The
-//! covariance is the Gauss–Newton one (Ljung ch. 9, eq. 9.18–9.19):
+//! covariance is the Gauss–Newton one (Ljung ch. 9, the asymptotic covariance in its Gauss–Newton form):
 //! `Cov θ̂ = σ̂² (JᵀJ)⁻¹`, `σ̂² = V(θ̂)/(N p − d)` with `J = ∂ε/∂θ` at `θ̂`, `N` samples, `p`
 //! outputs and `d` free parameters.
 

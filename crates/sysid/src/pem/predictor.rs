@@ -1,5 +1,5 @@
 //! The one-step-ahead predictor of an innovation-form model (Ljung, *System
-//! Identification*, 2nd ed., ch. 4, eq. 4.86; seed `004_d4713ef186febe84.txt` §3, eq. 9):
+//! Identification*, 2nd ed., ch. 4; seed `004_d4713ef186febe84.txt` §3, eq. 8–9):
 //!
 //! ```text
 //! ŷ(k|k−1) = C x̂(k) + D u(k),   ε(k) = y(k) − ŷ(k|k−1)

@@ -1,6 +1,6 @@
 //! The model structure of the prediction-error method: an innovation-form model
 //! (seed `004_d4713ef186febe84.txt` §3, eq. 8–9; Ljung, *System Identification*, 2nd ed.,
-//! ch. 4, eq. 4.84)
+//! ch. 4)
 //!
 //! ```text
 //! x(k+1) = A x(k) + B u(k) + K e(k),   y(k) = C x(k) + D u(k) + e(k)
