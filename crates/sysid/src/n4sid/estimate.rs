@@ -76,7 +76,10 @@ pub fn n4sid(
     if i < 2 || len + 1 < 2 * i || len + 1 - 2 * i < (2 * m + p) * i {
         return Err(SysidError::invalid(
             "block_rows",
-            format!("{i} needs ≥ 2 and {len} samples ≥ {} ", (2 * m + p + 2) * i),
+            format!(
+                "{i} block rows need i ≥ 2 and at least {} samples, found {len}",
+                (2 * m + p + 2) * i - 1
+            ),
         ));
     }
     let (left, sv) = oblique_svd(u, y, i)?;
