@@ -1,4 +1,4 @@
-//! `rotorlab identify freq|tf|step|stand|pendulum`: frequency responses, transfer
+//! `rotorlab identify freq|tf|step|stand|pendulum|n4sid|pem`: frequency responses, transfer
 //! functions with delay, step fits, stand coefficients and pendulum inertias (the work is
 //! [`rotorlab_sysid`]; this module reads, prints and writes).
 
@@ -68,6 +68,13 @@ pub enum IdentifyCommand {
     Stand(crate::cmd_identify_phys::StandArgs),
     /// Moment of inertia from a bifilar or trifilar pendulum (seed 002 eq. 3.3, 3.6).
     Pendulum(crate::cmd_identify_phys::PendulumArgs),
+    /// Subspace identification (N4SID) of a discrete state-space model; writes
+    /// DIR/model.toml, prints the singular values, stability and fit.
+    N4sid(crate::cmd_identify_ss::N4sidArgs),
+    /// Prediction-error identification (seed 004 §3, eq. 8–9) of the free entries of a
+    /// given state-space structure; writes DIR/model.toml, prints the estimates with
+    /// their standard deviations.
+    Pem(crate::cmd_identify_ss::PemArgs),
 }
 
 /// Run `rotorlab identify`.
@@ -84,6 +91,8 @@ pub fn run(cmd: &IdentifyCommand) -> anyhow::Result<ExitCode> {
         IdentifyCommand::Step(a) => crate::cmd_identify_phys::run_step(a),
         IdentifyCommand::Stand(a) => crate::cmd_identify_phys::run_stand(a),
         IdentifyCommand::Pendulum(a) => crate::cmd_identify_phys::run_pendulum(a),
+        IdentifyCommand::N4sid(a) => crate::cmd_identify_ss::run_n4sid(a),
+        IdentifyCommand::Pem(a) => crate::cmd_identify_ss::run_pem(a),
     }
 }
 

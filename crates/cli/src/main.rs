@@ -18,6 +18,7 @@ mod cmd_design_dyninv;
 mod cmd_discretize;
 mod cmd_identify;
 mod cmd_identify_phys;
+mod cmd_identify_ss;
 mod cmd_linearize;
 mod cmd_plot;
 mod cmd_serve;
