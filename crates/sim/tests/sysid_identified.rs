@@ -5,7 +5,9 @@
 //! model (seed 001 Table 3.1 longitudinal model with τ_long = 0.175 s).
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
-use nalgebra::{Complex, DMatrix, DVector};
+mod common;
+
+use nalgebra::Complex;
 use rand::{RngExt, SeedableRng};
 use rotorlab_sim::Scenario;
 use rotorlab_sysid::freq::{FrfOptions, Segment, estimate_frf};
@@ -18,14 +20,7 @@ fn true_response(w: f64) -> Complex<f64> {
     let rotorlab_lti::Model::Ss(ss) = f.model else {
         panic!("state space")
     };
-    let n = ss.nstates();
-    let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
-        let a = Complex::new(ss.a()[(i, j)], 0.0);
-        if i == j { Complex::new(0.0, w) - a } else { -a }
-    });
-    let b = DVector::<Complex<f64>>::from_fn(n, |i, _| Complex::new(ss.b()[(i, 0)], 0.0));
-    let x = m.lu().solve(&b).unwrap();
-    x[1] * Complex::from_polar(1.0, -w * 0.175)
+    common::frf::state_response(ss.a(), ss.b(), 1, 0, w) * Complex::from_polar(1.0, -w * 0.175)
 }
 
 /// With 20 dB output noise (σ = rms(θ)/10 added to the logged pitch), the estimate over
@@ -98,26 +93,6 @@ start_s = 5.0
         &opts,
     )
     .unwrap();
-    let mut checked = Vec::new();
-    for i in 0..est.omega_rad_s.len() {
-        if est.coherence[i].is_nan() || est.coherence[i] < 0.8 {
-            continue;
-        }
-        let w = est.omega_rad_s[i];
-        let g = true_response(w);
-        let mag = 20.0 * g.norm().log10();
-        let dphase = (est.phase_deg[i] - g.arg().to_degrees() + 540.0).rem_euclid(360.0) - 180.0;
-        assert!(
-            (est.mag_db[i] - mag).abs() < 1.0,
-            "{w} rad/s: {} dB vs {mag} dB",
-            est.mag_db[i]
-        );
-        assert!(dphase.abs() < 5.0, "{w} rad/s: phase off by {dphase} deg");
-        checked.push(w);
-    }
-    let (lo, hi) = (
-        checked.first().copied().unwrap(),
-        checked.last().copied().unwrap(),
-    );
+    let (lo, hi) = common::frf::assert_close(&est, 0.8, true_response, 1.0, 5.0);
     assert!(hi / lo > 4.0, "coherent band {lo}..{hi} rad/s");
 }

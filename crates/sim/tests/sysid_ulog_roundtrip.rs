@@ -3,7 +3,8 @@
 //! controller, seed `001_4e85cbc9babbdfaf.txt` §3.3) against the vehicle's own physics.
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
-use nalgebra::{Complex, DMatrix, DVector};
+mod common;
+
 use rotorlab_data::ulog::Ulog;
 use rotorlab_sim::Scenario;
 use rotorlab_sim::linearize::{InputKind, LinearizeOptions, linearize_hover};
@@ -101,33 +102,8 @@ start_s = 2.0
     .unwrap();
     let (a, b) = (lin.ss.a(), lin.ss.b());
     let p_index = lin.ss.state_labels().iter().position(|l| l == "p").unwrap();
-    let nx = a.nrows();
     // p/τ_x of the linearised vehicle: e_pᵀ (jωI − A)⁻¹ B e_τx.
-    let linearised = |w: f64| {
-        let m = DMatrix::<Complex<f64>>::from_fn(nx, nx, |i, k| {
-            let v = Complex::new(a[(i, k)], 0.0);
-            if i == k { Complex::new(0.0, w) - v } else { -v }
-        });
-        let rhs = DVector::<Complex<f64>>::from_fn(nx, |i, _| Complex::new(b[(i, 1)], 0.0));
-        m.lu().solve(&rhs).unwrap()[p_index]
-    };
-    let mut checked = Vec::new();
-    for i in 0..est.omega_rad_s.len() {
-        if est.coherence[i].is_nan() || est.coherence[i] < 0.9 {
-            continue;
-        }
-        let w = est.omega_rad_s[i];
-        let g = linearised(w);
-        let mag = 20.0 * g.norm().log10();
-        let dphase = (est.phase_deg[i] - g.arg().to_degrees() + 540.0).rem_euclid(360.0) - 180.0;
-        assert!(
-            (est.mag_db[i] - mag).abs() < 1.0,
-            "{w} rad/s: {} dB vs {mag} dB",
-            est.mag_db[i]
-        );
-        assert!(dphase.abs() < 5.0, "{w} rad/s: phase off by {dphase} deg");
-        checked.push(w);
-    }
-    let (lo, hi) = (checked[0], *checked.last().unwrap());
+    let linearised = |w: f64| common::frf::state_response(a, b, p_index, 1, w);
+    let (lo, hi) = common::frf::assert_close(&est, 0.9, linearised, 1.0, 5.0);
     assert!(hi / lo > 4.0, "coherent band {lo}..{hi} rad/s");
 }

@@ -63,10 +63,6 @@ impl IdentifiedVehicle {
         }
         out
     }
-
-    fn delta_of(&self, u: &[f64]) -> [f64; 4] {
-        self.model_inputs(u)
-    }
 }
 
 impl Plant for IdentifiedVehicle {
@@ -113,7 +109,7 @@ impl Plant for IdentifiedVehicle {
         dt: f64,
         _integrator: Integrator,
     ) -> IdentifiedState {
-        let delta = self.delta_of(u);
+        let delta = self.model_inputs(u);
         let k1 = self.rates(x, &delta, env);
         let k2 = self.rates(&Self::add(x, &k1, dt / 2.0), &delta, env);
         let k3 = self.rates(&Self::add(x, &k2, dt / 2.0), &delta, env);
@@ -156,7 +152,7 @@ impl Plant for IdentifiedVehicle {
         u: &Input,
         env: &Environment,
     ) -> Vector3<f64> {
-        let delta = self.delta_of(u);
+        let delta = self.model_inputs(u);
         let k = self.rates(x, &delta, env);
         let (sy, cy) = x.yaw_rad.sin_cos();
         let v = self.velocity_hf(x);
@@ -223,7 +219,7 @@ impl Plant for IdentifiedVehicle {
     }
 
     fn rest_state(&self, p_ned: Vector3<f64>, yaw: f64, u: &[f64]) -> IdentifiedState {
-        let delta = self.delta_of(u);
+        let delta = self.model_inputs(u);
         IdentifiedState {
             p_ned,
             yaw_rad: yaw,
@@ -252,7 +248,7 @@ impl Plant for IdentifiedVehicle {
                 k += 1;
             }
         }
-        let r = self.rates(&s, &self.delta_of(u), env);
+        let r = self.rates(&s, &self.model_inputs(u), env);
         let mut out = vec![r.p_ned.x, r.p_ned.y, r.p_ned.z, r.yaw];
         for c in 0..4 {
             out.extend_from_slice(&r.x[c][..self.channel(c).n_states()]);
