@@ -3,44 +3,12 @@
 //! errors (flight logs: `identify_logs.rs`; stand and pendulum: `identify_physical.rs`).
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use rotorlab_data::Table;
 use rotorlab_lti::{Complex, Domain, Model, TransferFunction, parse_model_file};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod identify_common;
 
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn rotorlab(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run rotorlab");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
-fn ok(args: &[&str]) -> Out {
-    let o = rotorlab(args);
-    assert_eq!(o.code, 0, "rotorlab {args:?} failed: {}", o.stderr);
-    o
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use identify_common::*;
 
 /// `36/(s² + 6s + 36) e^{−0.04 s}` (ω_n = 6 rad/s, ζ = 0.5, 40 ms delay).
 fn plant() -> TransferFunction {

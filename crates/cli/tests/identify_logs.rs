@@ -4,35 +4,10 @@
 //! absent), and a synthetic log written with `UlogWriter` is identified or refused.
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
+mod identify_common;
+
+use identify_common::*;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn rotorlab(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run rotorlab");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// The shared PX4 logs, when this checkout sits next to `../shared`.
 fn shared_log(name: &str) -> Option<PathBuf> {

@@ -3,41 +3,9 @@
 //! inertias against their formulas (seed 002 eqs. 3.3, 3.6).
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod identify_common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn rotorlab(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run rotorlab");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
-fn ok(args: &[&str]) -> Out {
-    let o = rotorlab(args);
-    assert_eq!(o.code, 0, "rotorlab {args:?} failed: {}", o.stderr);
-    o
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use identify_common::*;
 
 #[test]
 fn stand_table_gives_coefficients_and_a_fragment() {
