@@ -1,5 +1,6 @@
 //! `rotorlab serve SCENARIO --ardupilot-json [ADDR]`: rotorlab as the physics of an
-//! ArduPilot SITL (`docs/sitl-ardupilot.md`).
+//! ArduPilot SITL (`docs/sitl-ardupilot.md`). `--mavlink [ADDR]` makes the vehicle a
+//! MAVLink endpoint instead (`cmd_serve_mavlink`, `docs/mavlink-endpoint.md`).
 //!
 //! Binds ADDR (default `127.0.0.1:9002`, loopback; give another address to serve a
 //! SITL on another machine), flies the scenario's vehicle one lockstep frame per servo
@@ -27,13 +28,21 @@ use crate::run_output::{LOG, PARTIAL_LOG, run_outputs};
 
 /// Arguments of `rotorlab serve`.
 #[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("link").required(true)))]
 pub struct ServeArgs {
     /// Scenario file (TOML): the vehicle, initial state, dt, wind, sensors; its
     /// controller and setpoints are not used (the autopilot flies).
     pub scenario: PathBuf,
     /// Serve ArduPilot's SITL JSON backend on ADDR (default 127.0.0.1:9002).
-    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:9002", required = true)]
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:9002", group = "link")]
     pub ardupilot_json: Option<String>,
+    /// Be a MAVLink 2 vehicle for a ground station at ADDR (default
+    /// udpout:127.0.0.1:14550; also udpin:HOST:PORT, tcpin:HOST:PORT).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "udpout:127.0.0.1:14550", group = "link")]
+    pub mavlink: Option<String>,
+    /// The MAVLink vehicle's settings (`--speed`, `--home`, ...).
+    #[command(flatten)]
+    pub vehicle: crate::cmd_serve_mavlink::MavlinkArgs,
     /// Write each run's log (log.csv) into DIR when it ends.
     #[arg(long, value_name = "DIR")]
     pub log: Option<PathBuf>,
@@ -47,14 +56,14 @@ pub struct ServeArgs {
 }
 
 /// A run's log: the staged output set and its CSV sink.
-struct RunLog {
+pub(crate) struct RunLog {
     set: OutputSet,
-    sink: CsvSink<BufWriter<std::fs::File>>,
+    pub(crate) sink: CsvSink<BufWriter<std::fs::File>>,
     name: String,
 }
 
 impl RunLog {
-    fn begin(dir: &Path, scenario: &Scenario) -> anyhow::Result<Self> {
+    pub(crate) fn begin(dir: &Path, scenario: &Scenario) -> anyhow::Result<Self> {
         let set = OutputSet::begin(dir)?;
         let name = dir.join(LOG).display().to_string();
         let file = BufWriter::with_capacity(1 << 16, set.create(LOG)?);
@@ -76,7 +85,7 @@ impl RunLog {
     }
 
     /// Commit the rows so far as `log.partial.csv`; returns its path.
-    fn commit_partial(self) -> anyhow::Result<String> {
+    pub(crate) fn commit_partial(self) -> anyhow::Result<String> {
         let (set, _, _) = self.close()?;
         let dir = set.dir().to_path_buf();
         std::fs::rename(set.path(LOG), set.path(PARTIAL_LOG))
@@ -85,7 +94,7 @@ impl RunLog {
         Ok(dir.join(PARTIAL_LOG).display().to_string())
     }
 
-    fn commit(self) -> anyhow::Result<()> {
+    pub(crate) fn commit(self) -> anyhow::Result<()> {
         let (set, rows, name) = self.close()?;
         set.commit(&run_outputs())?;
         eprintln!("wrote {name} ({rows} rows)");
@@ -117,6 +126,9 @@ fn print_event(e: &Event, dt_s: f64) {
 
 /// Run `rotorlab serve`.
 pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
+    if let Some(address) = &args.mavlink {
+        return crate::cmd_serve_mavlink::run(args, address);
+    }
     if !(args.idle_timeout_s.is_finite() && args.idle_timeout_s > 0.0) {
         bail!(
             "--idle-timeout-s must be a positive number of seconds (got {})",

@@ -22,6 +22,7 @@ mod cmd_identify_ss;
 mod cmd_linearize;
 mod cmd_plot;
 mod cmd_serve;
+mod cmd_serve_mavlink;
 mod cmd_signal;
 mod cmd_simulate;
 mod cmd_tune;

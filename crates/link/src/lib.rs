@@ -8,6 +8,9 @@
 //!   `libraries/SITL/SIM_JSON.cpp`): servo packets in, one lockstep physics frame per
 //!   packet, the vehicle state out as one JSON line.
 //!
+//! - [`mavlink_vehicle`]: the vehicle as a MAVLink 2 endpoint for ground stations
+//!   (flight modes, offboard setpoints, sticks, parameters, missions, telemetry).
+//!
 //! Only this crate may depend on the `mavlink` crate (ARCHITECTURE.md); the JSON
 //! backend needs none.
 #![deny(missing_docs)]
@@ -15,5 +18,6 @@
 pub mod ardupilot_json;
 pub mod error;
 pub mod frames;
+pub mod mavlink_vehicle;
 
 pub use error::LinkError;

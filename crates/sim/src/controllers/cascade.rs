@@ -155,6 +155,44 @@ impl ControllerConfig for CascadeConfig {
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
     }
+
+    /// Every number of `[controller.gains]` by its gains-file key (`section.key`).
+    fn tunables(&self) -> Vec<(String, f64)> {
+        let Ok(serde_json::Value::Object(sections)) = serde_json::to_value(self.gains) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for (section, v) in sections {
+            if let serde_json::Value::Object(keys) = v {
+                for (k, x) in keys {
+                    if let Some(x) = x.as_f64() {
+                        out.push((format!("{section}.{k}"), x));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn with_tunable(&self, key: &str, value: f64) -> Result<Arc<dyn ControllerConfig>, String> {
+        let unknown = || format!("{key}: not a gain of the cascade (keys such as rate.kp_roll)");
+        let (section, name) = key.split_once('.').ok_or_else(unknown)?;
+        let mut v = serde_json::to_value(self.gains).map_err(|e| format!("{key}: {e}"))?;
+        let slot = v
+            .get_mut(section)
+            .and_then(|s| s.get_mut(name))
+            .filter(|x| x.is_number())
+            .ok_or_else(unknown)?;
+        let number = serde_json::Number::from_f64(value)
+            .ok_or_else(|| format!("{key}: must be a finite number, got {value}"))?;
+        *slot = serde_json::Value::Number(number);
+        let gains: CascadeGains = serde_json::from_value(v).map_err(|e| format!("{key}: {e}"))?;
+        gains.validate().map_err(|e| format!("{key}: {e}"))?;
+        Ok(Arc::new(Self {
+            gains,
+            ..self.clone()
+        }))
+    }
 }
 
 /// The vehicle file's `[controller]` defaults as `(gains, rates)` tables,

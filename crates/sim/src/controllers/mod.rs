@@ -101,6 +101,26 @@ pub trait ControllerConfig: Debug + Send + Sync {
     fn warnings(&self) -> Vec<String> {
         Vec::new()
     }
+
+    /// The numbers a ground station may read and change in flight (MAVLink's
+    /// parameter protocol), by gains-file key (`rate.kp_roll`), with their values;
+    /// none by default.
+    fn tunables(&self) -> Vec<(String, f64)> {
+        Vec::new()
+    }
+
+    /// A copy of the configuration with the tunable `key` set to `value`, validated
+    /// as the scenario file's value would be.
+    ///
+    /// # Errors
+    /// `key: what is wrong` when `key` is not a tunable or `value` is not accepted.
+    fn with_tunable(&self, key: &str, value: f64) -> Result<Arc<dyn ControllerConfig>, String> {
+        let _ = value;
+        Err(format!(
+            "{key}: controller kind `{}` has no tunable of that name",
+            self.kind()
+        ))
+    }
 }
 
 /// A controller kind: name plus the reader of its `[controller]` table.

@@ -12,8 +12,14 @@
 //! A ground contact the plant classifies as a crash ([`Plant::step_contact`])
 //! is recorded ([`Simulation::crash`]) and ends the batch run after its step.
 //!
+//! An outside decider of the reference (a ground station talking to the vehicle's
+//! flight modes) flies the scenario's controller with
+//! [`Simulation::advance_with_reference`] instead of the schedule ([`external`]).
+//!
 //! The loop is generic over the [`Plant`] (static dispatch: the rotor vehicle's
 //! step inlines into it); the controller and the sensor are trait objects.
+
+mod external;
 
 use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
