@@ -31,3 +31,6 @@ pub use modes::FlightMode;
 pub use params::{AutopilotParams, LinkLossAction};
 pub use protocol::Endpoint;
 pub use server::{Ended, MavlinkOptions, MavlinkVehicle, Report};
+
+#[cfg(test)]
+mod autopilot_tests;
