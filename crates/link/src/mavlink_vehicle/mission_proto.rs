@@ -90,10 +90,10 @@ impl Endpoint {
                     self.counters.refused += 1;
                     return vec![
                         ack(from, MavMissionResult::MAV_MISSION_NO_SPACE),
-                        Effect::send(Self::status_text(
-                            &format!("mission refused: {} items, at most {MAX_ITEMS}", c.count),
+                        Effect::text(
+                            format!("mission refused: {} items, at most {MAX_ITEMS}", c.count),
                             true,
-                        )),
+                        ),
                     ];
                 }
                 if c.count == 0 {
@@ -158,10 +158,7 @@ impl Endpoint {
                 Ok(()) => Vec::new(),
                 Err(_) => {
                     self.counters.refused += 1;
-                    vec![Effect::send(Self::status_text(
-                        &format!("no mission item {}", s.seq),
-                        true,
-                    ))]
+                    vec![Effect::text(format!("no mission item {}", s.seq), true)]
                 }
             },
             // The end of a download: nothing to do.
@@ -187,10 +184,7 @@ impl Endpoint {
             Err((result, reason)) => {
                 self.transfer.upload = None;
                 self.counters.refused += 1;
-                return vec![
-                    ack(from, result),
-                    Effect::send(Self::status_text(&reason, true)),
-                ];
+                return vec![ack(from, result), Effect::text(&reason, true)];
             }
         };
         let Some(up) = self.transfer.upload.as_mut() else {
@@ -209,10 +203,7 @@ impl Endpoint {
         self.autopilot.set_mission(items);
         vec![
             ack(from, MavMissionResult::MAV_MISSION_ACCEPTED),
-            Effect::send(Self::status_text(
-                &format!("mission of {n} items accepted"),
-                false,
-            )),
+            Effect::text(format!("mission of {n} items accepted"), false),
         ]
     }
 
@@ -234,7 +225,7 @@ impl Endpoint {
             self.transfer.upload = None;
             return vec![
                 ack(from, MavMissionResult::MAV_MISSION_OPERATION_CANCELLED),
-                Effect::send(Self::status_text("mission upload timed out", true)),
+                Effect::text("mission upload timed out", true),
             ];
         }
         up.tries += 1;

@@ -34,3 +34,6 @@ pub use server::{Ended, MavlinkOptions, MavlinkVehicle, Report};
 
 #[cfg(test)]
 mod autopilot_tests;
+
+#[cfg(test)]
+mod protocol_tests;

@@ -70,10 +70,10 @@ impl Endpoint {
                     Some((i, (id, _, v))) => vec![Self::param_value(id, *v, i, n)],
                     None => {
                         self.counters.refused += 1;
-                        vec![Effect::send(Self::status_text(
-                            &format!("no parameter {id} (index {})", r.param_index),
+                        vec![Effect::text(
+                            format!("no parameter {id} (index {})", r.param_index),
                             true,
-                        ))]
+                        )]
                     }
                 }
             }
@@ -83,10 +83,7 @@ impl Endpoint {
                 let Some((i, (_, key, old))) = list.iter().enumerate().find(|(_, x)| x.0 == id)
                 else {
                     self.counters.refused += 1;
-                    return vec![Effect::send(Self::status_text(
-                        &format!("no parameter {id}"),
-                        true,
-                    ))];
+                    return vec![Effect::text(format!("no parameter {id}"), true)];
                 };
                 let result = match key {
                     None => self.autopilot.params.set(&id, value).map(|()| None),
@@ -110,7 +107,7 @@ impl Endpoint {
                     Err(reason) => {
                         self.counters.refused += 1;
                         vec![
-                            Effect::send(Self::status_text(&reason, true)),
+                            Effect::text(&reason, true),
                             Self::param_value(&id, *old, i, n),
                         ]
                     }

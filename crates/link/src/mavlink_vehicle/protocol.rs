@@ -48,6 +48,13 @@ pub enum Effect {
     Controller(Arc<dyn ControllerConfig>),
     /// Send the message with this id once now (REQUEST_MESSAGE).
     SendOnce(u32),
+    /// Tell the ground station (STATUSTEXT, in 50-byte chunks when longer).
+    Text {
+        /// The text.
+        text: String,
+        /// A warning rather than information.
+        warning: bool,
+    },
 }
 
 impl Effect {
@@ -55,6 +62,15 @@ impl Effect {
     #[must_use]
     pub fn send(m: MavMessage) -> Self {
         Self::Send(Box::new(m))
+    }
+
+    /// Tell the ground station `text`.
+    #[must_use]
+    pub fn text(text: impl Into<String>, warning: bool) -> Self {
+        Self::Text {
+            text: text.into(),
+            warning,
+        }
     }
 }
 
@@ -109,22 +125,45 @@ impl Endpoint {
         }
     }
 
-    /// A STATUSTEXT of `text` (cut to 50 bytes).
+    /// The STATUSTEXT messages of `text`: one when it fits in 50 bytes, else 50-byte
+    /// chunks sharing a non-zero `id` with `chunk_seq` 0, 1, ... (MAVLink 2's long
+    /// status texts; the last chunk is shorter than 50 bytes or followed by an
+    /// empty one, so the receiver knows it is the end).
     #[must_use]
-    pub fn status_text(text: &str, warning: bool) -> MavMessage {
-        let mut t = text.to_string();
-        while t.len() > 50 {
-            t.pop();
+    pub fn status_texts(text: &str, warning: bool, id: u16) -> Vec<MavMessage> {
+        let severity = if warning {
+            MavSeverity::MAV_SEVERITY_WARNING
+        } else {
+            MavSeverity::MAV_SEVERITY_INFO
+        };
+        let bytes = text.as_bytes();
+        let one = |chunk: &[u8], id: u16, seq: u8| {
+            let mut data = [0u8; 50];
+            data[..chunk.len()].copy_from_slice(chunk);
+            MavMessage::STATUSTEXT(STATUSTEXT_DATA {
+                severity,
+                text: data.into(),
+                id,
+                chunk_seq: seq,
+            })
+        };
+        if bytes.len() <= 50 {
+            return vec![one(bytes, 0, 0)];
         }
-        MavMessage::STATUSTEXT(STATUSTEXT_DATA {
-            severity: if warning {
-                MavSeverity::MAV_SEVERITY_WARNING
-            } else {
-                MavSeverity::MAV_SEVERITY_INFO
-            },
-            text: t.as_str().into(),
-            ..Default::default()
-        })
+        let mut out: Vec<MavMessage> = bytes
+            .chunks(50)
+            .take(255)
+            .enumerate()
+            .map(|(k, c)| one(c, id.max(1), u8::try_from(k).unwrap_or(u8::MAX)))
+            .collect();
+        if bytes.len().is_multiple_of(50) && out.len() < 255 {
+            out.push(one(
+                &[],
+                id.max(1),
+                u8::try_from(out.len()).unwrap_or(u8::MAX),
+            ));
+        }
+        out
     }
 
     fn ack(&self, h: &MavHeader, command: MavCmd, result: MavResult) -> Effect {
@@ -146,7 +185,7 @@ impl Endpoint {
         };
         vec![
             self.ack(h, command, result),
-            Effect::send(Self::status_text(text, true)),
+            Effect::text(text.clone(), true),
         ]
     }
 
@@ -183,19 +222,19 @@ impl Endpoint {
                     .contains(MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED)
                 {
                     self.counters.refused += 1;
-                    return vec![Effect::send(Self::status_text(
+                    return vec![Effect::text(
                         "SET_MODE refused: only custom (PX4) modes",
                         true,
-                    ))];
+                    )];
                 }
                 match FlightMode::from_custom_mode(m.custom_mode) {
                     Some(mode) => self.request_quiet(Request::SetMode(mode), now),
                     None => {
                         self.counters.refused += 1;
-                        vec![Effect::send(Self::status_text(
-                            &format!("SET_MODE refused: no mode {:#x}", m.custom_mode),
+                        vec![Effect::text(
+                            format!("SET_MODE refused: no mode {:#x}", m.custom_mode),
                             true,
-                        ))]
+                        )]
                     }
                 }
             }
@@ -206,7 +245,7 @@ impl Endpoint {
                 }
                 Err(reason) => {
                     self.counters.refused += 1;
-                    vec![Effect::send(Self::status_text(&reason, true))]
+                    vec![Effect::text(&reason, true)]
                 }
             },
             MavMessage::MANUAL_CONTROL(m) => {
@@ -244,7 +283,7 @@ impl Endpoint {
             Ok(()) => Vec::new(),
             Err(Refusal::NotNow(t) | Refusal::Denied(t)) => {
                 self.counters.refused += 1;
-                vec![Effect::send(Self::status_text(&t, true))]
+                vec![Effect::text(&t, true)]
             }
         }
     }

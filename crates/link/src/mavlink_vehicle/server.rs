@@ -89,6 +89,8 @@ pub struct MavlinkVehicle<'a> {
     row: Vec<f64>,
     v_prev: Option<Vector3<f64>>,
     send_errors: u64,
+    /// The id of the last chunked STATUSTEXT.
+    text_id: u16,
 }
 
 impl std::fmt::Debug for MavlinkVehicle<'_> {
@@ -154,6 +156,7 @@ impl<'a> MavlinkVehicle<'a> {
             layout,
             v_prev: None,
             send_errors: 0,
+            text_id: 0,
         })
     }
 
@@ -168,10 +171,19 @@ impl<'a> MavlinkVehicle<'a> {
         }
     }
 
+    /// Send `text` as STATUSTEXT (chunked when longer than 50 bytes).
+    fn send_text(&mut self, text: &str, warning: bool) {
+        self.text_id = self.text_id.wrapping_add(1).max(1);
+        for m in Endpoint::status_texts(text, warning, self.text_id) {
+            self.send(&m);
+        }
+    }
+
     fn apply(&mut self, effects: Vec<Effect>, state: &VehicleState) -> Result<(), LinkError> {
         for e in effects {
             match e {
                 Effect::Send(m) => self.send(&m),
+                Effect::Text { text, warning } => self.send_text(&text, warning),
                 Effect::SendOnce(id) => {
                     if let Some(m) = self.endpoint.telemetry(id, state) {
                         self.send(&m);
@@ -270,7 +282,7 @@ impl<'a> MavlinkVehicle<'a> {
             for e in self.endpoint.autopilot.take_events() {
                 if let Event::Status { text, warning } = e {
                     on_event(view.t_s, &text);
-                    self.send(&Endpoint::status_text(&text, warning));
+                    self.send_text(&text, warning);
                 } else if let Event::ItemReached(seq) = e {
                     on_event(view.t_s, &format!("mission item {seq} reached"));
                     self.send(&MavMessage::MISSION_ITEM_REACHED(
