@@ -14,6 +14,10 @@ pub enum LinkError {
     /// The vehicle cannot be driven by servo PWM as configured.
     #[error("motor map: {0}")]
     MotorMap(String),
+    /// The PX4 simulator link cannot run as configured (frame period, rates, noise,
+    /// actuator map).
+    #[error("PX4 link: {0}")]
+    Px4(String),
     /// A home position outside the range of the local tangent approximation.
     #[error("home: {0}")]
     Home(String),

@@ -183,6 +183,53 @@ pub fn state_from_hil(h: &HilStateQuaternion, home: &Home) -> NedFrdState {
     }
 }
 
+/// The velocity part of a MAVLink `HIL_GPS` in SI units: ground speed, course over
+/// ground and the NED components (the wire's cm/s and cdeg are scalings of these).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GpsVelocity {
+    /// `vel`: horizontal ground speed \[m/s\] (≥ 0).
+    pub ground_speed_m_s: f64,
+    /// `cog`: course over ground \[deg\], clockwise from true north, in \[0, 360).
+    /// 0 when the vehicle does not move horizontally.
+    pub course_deg: f64,
+    /// `vn, ve, vd`: velocity NED \[m/s\].
+    pub v_ned_m_s: [f64; 3],
+}
+
+/// `HIL_GPS` velocity of `v_ned` \[m/s\]: `vel = √(vn² + ve²)`,
+/// `cog = atan2(ve, vn)` wrapped into \[0°, 360°) (common.xml `HIL_GPS`: "Course over
+/// ground (NOT heading, but direction of movement)").
+#[must_use]
+pub fn hil_gps_velocity(v_ned: &Vector3<f64>) -> GpsVelocity {
+    let speed = v_ned.x.hypot(v_ned.y);
+    let course = if speed > 0.0 {
+        v_ned.y.atan2(v_ned.x).to_degrees().rem_euclid(360.0)
+    } else {
+        0.0
+    };
+    GpsVelocity {
+        ground_speed_m_s: speed,
+        course_deg: if course >= 360.0 { 0.0 } else { course },
+        v_ned_m_s: arr(v_ned),
+    }
+}
+
+/// The horizontal velocity NED \[m/s\] back from a ground speed and course (the
+/// inverse of [`hil_gps_velocity`]'s `vel` and `cog`), with `vd` from `v_down_m_s`.
+#[must_use]
+pub fn v_ned_from_speed_course(
+    ground_speed_m_s: f64,
+    course_deg: f64,
+    v_down_m_s: f64,
+) -> Vector3<f64> {
+    let c = course_deg.to_radians();
+    Vector3::new(
+        ground_speed_m_s * c.cos(),
+        ground_speed_m_s * c.sin(),
+        v_down_m_s,
+    )
+}
+
 /// Geodetic coordinates: latitude, longitude \[deg\], altitude above the ellipsoid (or
 /// mean sea level, as the home's is) \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -252,3 +252,22 @@ fn body_rates_stay_in_the_body_frame() {
         assert!(!close3(&Vector3::from(v), &w_world, 0.5), "{v:?}");
     }
 }
+
+/// `HIL_GPS` velocity: due east at 3 m/s is course 90°, south-west 225°, standing 0°;
+/// speed and course give back the horizontal velocity within 1e-12 m/s for every
+/// test state.
+#[test]
+fn hil_gps_velocity_round_trip_and_reference() {
+    let east = hil_gps_velocity(&Vector3::new(0.0, 3.0, -1.0));
+    assert!((east.course_deg - 90.0).abs() < 1e-12 && (east.ground_speed_m_s - 3.0).abs() < 1e-12);
+    assert_eq!(east.v_ned_m_s, [0.0, 3.0, -1.0]);
+    let sw = hil_gps_velocity(&Vector3::new(-1.0, -1.0, 0.0));
+    assert!((sw.course_deg - 225.0).abs() < 1e-12, "{sw:?}");
+    assert_eq!(hil_gps_velocity(&Vector3::zeros()).course_deg, 0.0);
+    for x in states() {
+        let g = hil_gps_velocity(&x.v_ned);
+        assert!((0.0..360.0).contains(&g.course_deg));
+        let back = v_ned_from_speed_course(g.ground_speed_m_s, g.course_deg, x.v_ned.z);
+        assert!(close3(&back, &x.v_ned, 1e-12), "{back} vs {}", x.v_ned);
+    }
+}

@@ -7,13 +7,17 @@
 //! - [`ardupilot_json`]: the ArduPilot SITL JSON physics backend (ArduPilot's
 //!   `libraries/SITL/SIM_JSON.cpp`): servo packets in, one lockstep physics frame per
 //!   packet, the vehicle state out as one JSON line.
+//! - [`px4_hil`]: the PX4 simulator MAVLink API (what jMAVSim and Gazebo speak to
+//!   PX4 SITL): a TCP server on port 4560, `HIL_SENSOR`/`HIL_GPS`/`HIL_STATE_QUATERNION`
+//!   out, `HIL_ACTUATOR_CONTROLS` in, one lockstep physics frame per actuator message.
 //!
 //! Only this crate may depend on the `mavlink` crate (ARCHITECTURE.md); the JSON
-//! backend needs none.
+//! backend needs none, the PX4 link uses its common dialect.
 #![deny(missing_docs)]
 
 pub mod ardupilot_json;
 pub mod error;
 pub mod frames;
+pub mod px4_hil;
 
 pub use error::LinkError;
