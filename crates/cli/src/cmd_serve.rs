@@ -27,13 +27,21 @@ use crate::run_output::{LOG, PARTIAL_LOG, run_outputs};
 
 /// Arguments of `rotorlab serve`.
 #[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("backend").required(true).args(["ardupilot_json", "px4"])))]
 pub struct ServeArgs {
     /// Scenario file (TOML): the vehicle, initial state, dt, wind, sensors; its
     /// controller and setpoints are not used (the autopilot flies).
     pub scenario: PathBuf,
     /// Serve ArduPilot's SITL JSON backend on ADDR (default 127.0.0.1:9002).
-    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:9002", required = true)]
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:9002")]
     pub ardupilot_json: Option<String>,
+    /// Serve PX4 SITL's simulator MAVLink API on ADDR (TCP, default 127.0.0.1:4560;
+    /// docs/sitl-px4.md).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:4560")]
+    pub px4: Option<String>,
+    /// Options of --px4.
+    #[command(flatten)]
+    pub px4_options: crate::cmd_serve_px4::Px4Args,
     /// Write each run's log (log.csv) into DIR when it ends.
     #[arg(long, value_name = "DIR")]
     pub log: Option<PathBuf>,
@@ -117,6 +125,9 @@ fn print_event(e: &Event, dt_s: f64) {
 
 /// Run `rotorlab serve`.
 pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
+    if args.px4.is_some() {
+        return crate::cmd_serve_px4::run(args);
+    }
     if !(args.idle_timeout_s.is_finite() && args.idle_timeout_s > 0.0) {
         bail!(
             "--idle-timeout-s must be a positive number of seconds (got {})",

@@ -22,6 +22,7 @@ mod cmd_identify_ss;
 mod cmd_linearize;
 mod cmd_plot;
 mod cmd_serve;
+mod cmd_serve_px4;
 mod cmd_signal;
 mod cmd_simulate;
 mod cmd_tune;
@@ -133,7 +134,8 @@ enum Command {
         what: cmd_identify::IdentifyCommand,
     },
     /// Serve a scenario's vehicle as the physics of an autopilot's SITL (ArduPilot
-    /// JSON backend); one line per start, restart and idle; `--log DIR` keeps log.csv.
+    /// JSON backend, or PX4's simulator MAVLink API with `--px4`); one line per start,
+    /// restart and idle; `--log DIR` keeps log.csv.
     Serve(cmd_serve::ServeArgs),
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {

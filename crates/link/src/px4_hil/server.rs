@@ -183,6 +183,12 @@ impl<'a> Px4Server<'a> {
             .map_err(|e| LinkError::io("local address", &e))
     }
 
+    /// Change how long [`Px4Server::run`] waits for a connection (`None`: for ever),
+    /// e.g. a shorter wait for PX4 to come back after a disconnect.
+    pub fn set_start_timeout(&mut self, timeout: Option<Duration>) {
+        self.options.start_timeout = timeout;
+    }
+
     /// The lockstep run (counters, time, state).
     #[must_use]
     pub fn lockstep(&self) -> &Px4Lockstep<'a> {
