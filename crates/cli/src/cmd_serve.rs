@@ -1,6 +1,7 @@
 //! `rotorlab serve SCENARIO --ardupilot-json [ADDR]`: rotorlab as the physics of an
 //! ArduPilot SITL (`docs/sitl-ardupilot.md`). `--mavlink [ADDR]` makes the vehicle a
-//! MAVLink endpoint instead (`cmd_serve_mavlink`, `docs/mavlink-endpoint.md`).
+//! MAVLink endpoint instead (`cmd_serve_mavlink`, `docs/mavlink-endpoint.md`); `--px4
+//! [ADDR]` serves PX4 SITL's simulator API (`cmd_serve_px4`, `docs/sitl-px4.md`).
 //!
 //! Binds ADDR (default `127.0.0.1:9002`, loopback; give another address to serve a
 //! SITL on another machine), flies the scenario's vehicle one lockstep frame per servo
@@ -40,9 +41,16 @@ pub struct ServeArgs {
     /// udpout:127.0.0.1:14550; also udpin:HOST:PORT, tcpin:HOST:PORT).
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "udpout:127.0.0.1:14550", group = "link")]
     pub mavlink: Option<String>,
-    /// The MAVLink vehicle's settings (`--speed`, `--home`, ...).
+    /// Settings of --mavlink; `--speed` and `--home` also of --px4.
     #[command(flatten)]
     pub vehicle: crate::cmd_serve_mavlink::MavlinkArgs,
+    /// Serve PX4 SITL's simulator MAVLink API on ADDR (TCP, default 127.0.0.1:4560;
+    /// docs/sitl-px4.md).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:4560", group = "link")]
+    pub px4: Option<String>,
+    /// Options of --px4.
+    #[command(flatten)]
+    pub px4_options: crate::cmd_serve_px4::Px4Args,
     /// Write each run's log (log.csv) into DIR when it ends.
     #[arg(long, value_name = "DIR")]
     pub log: Option<PathBuf>,
@@ -128,6 +136,9 @@ fn print_event(e: &Event, dt_s: f64) {
 pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
     if let Some(address) = &args.mavlink {
         return crate::cmd_serve_mavlink::run(args, address);
+    }
+    if args.px4.is_some() {
+        return crate::cmd_serve_px4::run(args);
     }
     if !(args.idle_timeout_s.is_finite() && args.idle_timeout_s > 0.0) {
         bail!(

@@ -23,14 +23,15 @@ use crate::cmd_serve::{RunLog, ServeArgs};
 /// The MAVLink vehicle's settings of `rotorlab serve`.
 #[derive(Debug, clap::Args)]
 pub struct MavlinkArgs {
-    /// With --mavlink: simulation time per wall-clock time (1 = real time).
-    #[arg(long, default_value_t = 1.0)]
-    pub speed: f64,
+    /// With --mavlink or --px4: simulation time per wall-clock time (1 = real time);
+    /// `max`: as fast as the peer answers (--px4) or 1000 (--mavlink).
+    #[arg(long, value_name = "N", default_value = "1")]
+    pub speed: String,
     /// With --mavlink: end at this simulation time [s].
     #[arg(long)]
     pub max_time_s: Option<f64>,
-    /// With --mavlink: home latitude, longitude [deg] and altitude AMSL [m] (the
-    /// origin of the scenario's NED frame).
+    /// With --mavlink or --px4: home latitude, longitude [deg] and altitude AMSL [m]
+    /// (the origin of the scenario's NED frame; PX4 SITL's Zurich home).
     #[arg(
         long,
         value_name = "LAT,LON,ALT",
@@ -45,7 +46,25 @@ pub struct MavlinkArgs {
     pub link_timeout_s: f64,
 }
 
-fn parse_home(text: &str) -> anyhow::Result<Geodetic> {
+/// `--speed`: a positive factor, or `None` for `max`.
+///
+/// # Errors
+/// One line naming the flag.
+pub fn parse_speed(text: &str) -> anyhow::Result<Option<f64>> {
+    if text == "max" {
+        return Ok(None);
+    }
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 && s <= 1000.0 => Ok(Some(s)),
+        _ => bail!("--speed: `{text}` is not a number in (0, 1000] or `max`"),
+    }
+}
+
+/// `--home LAT,LON,ALT`.
+///
+/// # Errors
+/// One line naming the flag.
+pub fn parse_home(text: &str) -> anyhow::Result<Geodetic> {
     let v: Vec<f64> = text
         .split(',')
         .map(|x| x.trim().parse::<f64>())
@@ -54,6 +73,9 @@ fn parse_home(text: &str) -> anyhow::Result<Geodetic> {
     let [lat_deg, lon_deg, alt_m] = v[..] else {
         bail!("--home: `{text}` must be three numbers LAT,LON,ALT");
     };
+    if !(lat_deg.is_finite() && lon_deg.is_finite() && alt_m.is_finite()) {
+        bail!("--home: `{text}` must be three finite numbers LAT,LON,ALT");
+    }
     Ok(Geodetic {
         lat_deg,
         lon_deg,
@@ -64,9 +86,7 @@ fn parse_home(text: &str) -> anyhow::Result<Geodetic> {
 /// Run `rotorlab serve --mavlink ADDR`.
 pub fn run(args: &ServeArgs, address: &str) -> anyhow::Result<ExitCode> {
     let a = &args.vehicle;
-    if !(a.speed.is_finite() && a.speed > 0.0 && a.speed <= 1000.0) {
-        bail!("--speed must be a number in (0, 1000] (got {})", a.speed);
-    }
+    let speed = parse_speed(&a.speed)?.unwrap_or(1000.0);
     if !(args.idle_timeout_s.is_finite() && args.idle_timeout_s > 0.0) {
         bail!(
             "--idle-timeout-s must be a positive number of seconds (got {})",
@@ -123,7 +143,7 @@ pub fn run(args: &ServeArgs, address: &str) -> anyhow::Result<ExitCode> {
     }
     let options = MavlinkOptions {
         address: address.to_string(),
-        speed: a.speed,
+        speed,
         max_time_s: a.max_time_s,
         idle_timeout_s: args.idle_timeout_s,
         home,
@@ -134,7 +154,7 @@ pub fn run(args: &ServeArgs, address: &str) -> anyhow::Result<ExitCode> {
         "serve: {} ({}) as a MAVLink vehicle (system 1, PX4 modes) on {address} at {}x real time",
         scenario.name,
         scenario.vehicle.name(),
-        a.speed
+        speed
     );
     let mut log = args
         .log

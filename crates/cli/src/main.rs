@@ -23,6 +23,7 @@ mod cmd_linearize;
 mod cmd_plot;
 mod cmd_serve;
 mod cmd_serve_mavlink;
+mod cmd_serve_px4;
 mod cmd_signal;
 mod cmd_simulate;
 mod cmd_tune;
@@ -133,8 +134,10 @@ enum Command {
         #[command(subcommand)]
         what: cmd_identify::IdentifyCommand,
     },
-    /// Serve a scenario's vehicle as the physics of an autopilot's SITL (ArduPilot
-    /// JSON backend); one line per start, restart and idle; `--log DIR` keeps log.csv.
+    /// Serve a scenario's vehicle: as a MAVLink vehicle for a ground station
+    /// (`--mavlink`), or as the physics of an autopilot's SITL (ArduPilot's JSON
+    /// backend with `--ardupilot-json`, PX4's simulator MAVLink API with `--px4`);
+    /// `--log DIR` keeps log.csv.
     Serve(cmd_serve::ServeArgs),
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {
