@@ -93,6 +93,10 @@ pub struct AutopilotParams {
     /// `MPC_Z_VEL_MAX_DN`: stick descent rate at zero throttle [m/s]. PX4 1.5 (1 in
     /// older releases).
     pub descent_rate_max_m_s: f64,
+    /// `RC3_TRIM`: the RC override throttle PWM read as centre stick \[µs\], in
+    /// (1000, 2016). Default 1508, the middle (PX4's RC3_TRIM is 1000 for its own
+    /// throttle convention; here it is the centre of the RC override map).
+    pub rc_throttle_trim_us: f64,
 }
 
 impl Default for AutopilotParams {
@@ -112,12 +116,13 @@ impl Default for AutopilotParams {
             manual_speed_m_s: 5.0,
             climb_rate_max_m_s: 3.0,
             descent_rate_max_m_s: 1.5,
+            rc_throttle_trim_us: 1508.0,
         }
     }
 }
 
 /// The PX4 names of [`AutopilotParams`], in listing order.
-pub const NAMES: [&str; 14] = [
+pub const NAMES: [&str; 15] = [
     "MIS_TAKEOFF_ALT",
     "RTL_RETURN_ALT",
     "MPC_LAND_SPEED",
@@ -132,6 +137,7 @@ pub const NAMES: [&str; 14] = [
     "MPC_VEL_MANUAL",
     "MPC_Z_VEL_MAX_UP",
     "MPC_Z_VEL_MAX_DN",
+    "RC3_TRIM",
 ];
 
 impl AutopilotParams {
@@ -153,6 +159,7 @@ impl AutopilotParams {
             "MPC_VEL_MANUAL" => self.manual_speed_m_s,
             "MPC_Z_VEL_MAX_UP" => self.climb_rate_max_m_s,
             "MPC_Z_VEL_MAX_DN" => self.descent_rate_max_m_s,
+            "RC3_TRIM" => self.rc_throttle_trim_us,
             _ => return None,
         })
     }
@@ -193,6 +200,12 @@ impl AutopilotParams {
             "MPC_VEL_MANUAL" => self.manual_speed_m_s = positive(0.0, 50.0)?,
             "MPC_Z_VEL_MAX_UP" => self.climb_rate_max_m_s = positive(0.0, 20.0)?,
             "MPC_Z_VEL_MAX_DN" => self.descent_rate_max_m_s = positive(0.0, 20.0)?,
+            "RC3_TRIM" => {
+                if !(value > 1000.0 && value < 2016.0) {
+                    return Err(format!("{name}: must be in (1000, 2016) µs, got {value}"));
+                }
+                self.rc_throttle_trim_us = value;
+            }
             _ => return Err(format!("{name}: no such parameter")),
         }
         Ok(())

@@ -4,8 +4,10 @@
 //! (`RCMAP_*`: 1 roll, 2 pitch, 3 throttle, 4 yaw). Roll, pitch and yaw pass the
 //! seed 001 §4.2.1 mapping with its deadband about the trim (Table 4.2: ranges
 //! 999/1503/2015, 992/1508/2016 and 992/1505/2016 µs, deadband ±30 µs; the
-//! `StickMap` of `rotorlab_vehicle::identified`); the throttle is linear over
-//! 1000..2016 µs. A low pitch PWM is stick forward (ArduCopter's pitch channel).
+//! `StickMap` of `rotorlab_vehicle::identified`); the throttle is linear from 1000 µs
+//! (0) to its trim `RC3_TRIM` (0.5, default the middle, 1508 µs) and on to 2016 µs (1).
+//! A ground station flying seed 001's laws sets the trim to the identified hover
+//! throttle (Table 4.5: 1380 µs), so its collective offsets mean the same here. A low pitch PWM is stick forward (ArduCopter's pitch channel).
 //! A channel of 0 or 65535 µs is "not overridden" (MAVLink): it reads as released.
 //!
 //! MANUAL_CONTROL (PX4's convention): `x` forward, `y` right, `r` yaw right in
@@ -24,8 +26,8 @@ pub struct RcMap {
     pub pitch: StickMap,
     /// Channel 4.
     pub yaw: StickMap,
-    /// Channel 3: lowest and highest throttle PWM \[µs\].
-    pub throttle_us: (f64, f64),
+    /// Channel 3: lowest, centre (`RC3_TRIM`) and highest throttle PWM \[µs\].
+    pub throttle_us: (f64, f64, f64),
 }
 
 const fn map(min_us: f64, bias_us: f64, max_us: f64) -> StickMap {
@@ -45,7 +47,7 @@ impl Default for RcMap {
             roll: map(999.0, 1503.0, 2015.0),
             pitch: map(992.0, 1508.0, 2016.0),
             yaw: map(992.0, 1505.0, 2016.0),
-            throttle_us: (1000.0, 2016.0),
+            throttle_us: (1000.0, 1508.0, 2016.0),
         }
     }
 }
@@ -66,11 +68,16 @@ impl RcMap {
                 m.fraction(f64::from(us))
             }
         };
-        let (lo, hi) = self.throttle_us;
+        let (lo, trim, hi) = self.throttle_us;
         let throttle = if released(ch[2]) {
             0.5
         } else {
-            ((f64::from(ch[2]) - lo) / (hi - lo)).clamp(0.0, 1.0)
+            let us = f64::from(ch[2]).clamp(lo, hi);
+            if us <= trim {
+                0.5 * (us - lo) / (trim - lo)
+            } else {
+                0.5 + 0.5 * (us - trim) / (hi - trim)
+            }
         };
         Sticks {
             roll: f(&self.roll, ch[0]),
@@ -106,9 +113,17 @@ mod tests {
     #[test]
     fn trims_are_released_and_full_sticks_are_full() {
         let m = RcMap::default();
-        // Table 4.2 trims: released sticks; throttle at its 1380 µs hover is 0.374.
+        // Table 4.2 trims: released sticks; throttle at the default trim is centred.
         let s = m.sticks([1503, 1508, 1508, 1505]);
-        assert_eq!((s.roll, s.pitch, s.yaw), (0.0, 0.0, 0.0));
+        assert_eq!((s.roll, s.pitch, s.yaw, s.throttle), (0.0, 0.0, 0.0, 0.5));
+        // With the trim at the identified hover (1380 µs): 1380 is centre, 1190 a quarter.
+        let h = RcMap {
+            throttle_us: (1000.0, 1380.0, 2016.0),
+            ..m
+        };
+        assert_eq!(h.sticks([0, 0, 1380, 0]).throttle, 0.5);
+        assert!((h.sticks([0, 0, 1190, 0]).throttle - 0.25).abs() < 1e-12);
+        assert!((h.sticks([0, 0, 1698, 0]).throttle - 0.75).abs() < 1e-12);
         // Inside the ±30 µs deadband: still released.
         let s = m.sticks([1530, 1480, 1000, 1534]);
         assert_eq!((s.roll, s.pitch, s.yaw, s.throttle), (0.0, 0.0, 0.0, 0.0));
