@@ -72,10 +72,15 @@ pub(crate) struct RunLog {
 
 impl RunLog {
     pub(crate) fn begin(dir: &Path, scenario: &Scenario) -> anyhow::Result<Self> {
+        Self::begin_with(dir, &rotorlab_sim::run::log_columns(scenario))
+    }
+
+    /// A staged `DIR/log.csv` with these columns.
+    pub(crate) fn begin_with(dir: &Path, columns: &[String]) -> anyhow::Result<Self> {
         let set = OutputSet::begin(dir)?;
         let name = dir.join(LOG).display().to_string();
         let file = BufWriter::with_capacity(1 << 16, set.create(LOG)?);
-        let sink = CsvSink::new(file, &rotorlab_sim::run::log_columns(scenario), &name)?;
+        let sink = CsvSink::new(file, columns, &name)?;
         Ok(Self { set, sink, name })
     }
 

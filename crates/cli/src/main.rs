@@ -16,6 +16,7 @@ mod cmd_check;
 mod cmd_design;
 mod cmd_design_dyninv;
 mod cmd_discretize;
+mod cmd_groundstation;
 mod cmd_identify;
 mod cmd_identify_phys;
 mod cmd_identify_ss;
@@ -139,6 +140,10 @@ enum Command {
     /// backend with `--ardupilot-json`, PX4's simulator MAVLink API with `--px4`);
     /// `--log DIR` keeps log.csv.
     Serve(cmd_serve::ServeArgs),
+    /// Fly a vehicle over MAVLink as seed 001's ground station: the scenario's `trc`
+    /// or `dynamic_inversion` outer loop on motion capture, through RC overrides, with
+    /// the scenario's setpoints and injected sweeps; `--log DIR` keeps log.csv.
+    Groundstation(cmd_groundstation::GroundstationArgs),
     /// Measure simulation throughput (steps per second) on this machine.
     Bench {
         /// Minimum measuring time per benchmark \[s\].
@@ -195,6 +200,7 @@ fn run(cli: Cli) -> anyhow::Result<std::process::ExitCode> {
         Command::Analyze(args) => cmd_analyze::run(&args),
         Command::Tune(args) => cmd_tune::run(&args),
         Command::Serve(args) => cmd_serve::run(&args),
+        Command::Groundstation(args) => cmd_groundstation::run(&args),
         Command::Discretize(args) => cmd_discretize::run(&args),
         Command::D2c(args) => cmd_discretize::run_d2c(&args),
         Command::Signal { kind } => cmd_signal::run(&kind),

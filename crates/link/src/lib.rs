@@ -14,6 +14,9 @@
 //! - [`mavlink_vehicle`]: the vehicle as a MAVLink 2 endpoint for ground stations
 //!   (flight modes, offboard setpoints, sticks, parameters, missions, telemetry).
 //!
+//! - [`groundstation`]: seed 001's ground station: an outer loop on motion capture
+//!   flying a vehicle through MAVLink RC overrides.
+//!
 //! Only this crate may depend on the `mavlink` crate (ARCHITECTURE.md); the JSON
 //! backend needs none, the PX4 link uses its common dialect.
 #![deny(missing_docs)]
@@ -21,6 +24,7 @@
 pub mod ardupilot_json;
 pub mod error;
 pub mod frames;
+pub mod groundstation;
 pub mod mavlink_vehicle;
 pub mod px4_hil;
 

@@ -215,6 +215,12 @@ impl Autopilot {
         self.armed
     }
 
+    /// The last sticks received, if any.
+    #[must_use]
+    pub fn sticks_now(&self) -> Option<Sticks> {
+        self.sticks.map(|(s, _)| s)
+    }
+
     /// The mission (items and the one flown).
     #[must_use]
     pub fn mission(&self) -> &Mission {

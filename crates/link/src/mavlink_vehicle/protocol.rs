@@ -253,6 +253,7 @@ impl Endpoint {
                 self.request_quiet(Request::Sticks(s), now)
             }
             MavMessage::RC_CHANNELS_OVERRIDE(r) => {
+                self.rc.throttle_us.1 = self.autopilot.params.rc_throttle_trim_us;
                 let s = self
                     .rc
                     .sticks([r.chan1_raw, r.chan2_raw, r.chan3_raw, r.chan4_raw]);

@@ -343,6 +343,16 @@ fn parameters_list_set_and_refuse_and_gains_rebuild_the_controller_only_on_the_g
     let v = values(&ep.handle(&GCS, &param_set("MIS_TAKEOFF_ALT", 4.0), &g));
     assert_eq!(v[0].1, 4.0);
     assert_eq!(ep.autopilot.params.takeoff_alt_m, 4.0);
+    // The RC override throttle trim moves the centre stick (seed 001's 1380 µs hover).
+    ep.handle(&GCS, &param_set("RC3_TRIM", 1380.0), &g);
+    let rc =
+        MavMessage::RC_CHANNELS_OVERRIDE(mavlink::dialects::common::RC_CHANNELS_OVERRIDE_DATA {
+            chan3_raw: 1380,
+            target_system: 1,
+            ..Default::default()
+        });
+    ep.handle(&GCS, &rc, &g);
+    assert_eq!(ep.autopilot.sticks_now().map(|s| s.throttle), Some(0.5));
     // Refused: the old value comes back with a reason.
     let e = ep.handle(&GCS, &param_set("MIS_TAKEOFF_ALT", -5.0), &g);
     assert_eq!(values(&e)[0].1, 4.0);

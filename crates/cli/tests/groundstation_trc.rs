@@ -1,0 +1,91 @@
+//! `rotorlab groundstation` flies `rotorlab serve --mavlink` with seed 001's TRC on
+//! simulated motion capture through RC overrides (both built binaries, no Python):
+//! take-off, 1 m/s forward for 6 s, stop, return, land.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+mod peers;
+
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use peers::{Log, finish_serve, repo, serve};
+
+#[test]
+fn the_ground_station_flies_the_trc_through_rc_overrides() {
+    let dir = tempfile::tempdir().unwrap();
+    let gs_log = dir.path().join("gs");
+    let veh_log = dir.path().join("vehicle");
+    // A free UDP port for the ground station to listen on.
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let gs = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
+        .args([
+            "groundstation",
+            "scenarios/seed001-groundstation-trc.toml",
+            "--connect",
+            &format!("udpin:127.0.0.1:{port}"),
+            "--log",
+            gs_log.to_str().unwrap(),
+        ])
+        .current_dir(repo())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let vehicle = serve(
+        "scenarios/mavlink-iris.toml",
+        &format!("udpout:127.0.0.1:{port}"),
+        &[
+            "--speed",
+            "3",
+            "--idle-timeout-s",
+            "2",
+            "--log",
+            veh_log.to_str().unwrap(),
+        ],
+    );
+    let (gs_ok, gs_err) = finish_serve(gs, Duration::from_secs(240));
+    let (veh_ok, veh_err) = finish_serve(vehicle, Duration::from_secs(60));
+    assert!(gs_ok, "groundstation failed: {gs_err}\nvehicle: {veh_err}");
+    assert!(veh_ok, "serve failed: {veh_err}");
+    assert!(gs_err.contains("landed and disarmed"), "{gs_err}");
+    assert!(!gs_err.contains("safety switch"), "{gs_err}");
+
+    let log = Log::read(&gs_log.join("log.csv"));
+    let (t, vx, z) = (log.col("t_loop"), log.col("vx"), log.col("z"));
+    // 1 m/s commanded from 2 s to 8 s: the TRC's command filter (τ = 0.7 s) settles in
+    // about 3τ; from 5 s to 8 s the captured forward speed stays within 0.15 m/s of it.
+    let cruise: Vec<f64> = t
+        .iter()
+        .zip(&vx)
+        .filter(|(t, _)| **t > 5.0 && **t < 8.0)
+        .map(|(_, v)| *v)
+        .collect();
+    assert!(cruise.len() > 250);
+    for v in &cruise {
+        assert!((v - 1.0).abs() < 0.15, "forward speed {v} m/s in cruise");
+    }
+    // The vertical channel holds the take-off altitude (1.5 m) within 0.2 m.
+    for z in &z {
+        assert!((z + 1.5).abs() < 0.2, "altitude {} m", -z);
+    }
+    // After the stop the speed decays: below 0.15 m/s over the last 3 s.
+    for (t, v) in t.iter().zip(&vx) {
+        if *t > 11.0 {
+            assert!(v.abs() < 0.15, "speed {v} m/s at {t} s after the stop");
+        }
+    }
+    // The vehicle's log: landed at home after the return.
+    let vlog = Log::read(&veh_log.join("log.csv"));
+    let (x, y, zz) = (vlog.col("x"), vlog.col("y"), vlog.col("z"));
+    let n = x.len() - 1;
+    assert!(
+        x[n].hypot(y[n]) < 0.5 && zz[n].abs() < 0.05,
+        "landed at ({}, {}, {})",
+        x[n],
+        y[n],
+        zz[n]
+    );
+}

@@ -1,0 +1,505 @@
+//! The ground station's flight: connect, configure, arm, take off, fly the outer loop
+//! on motion capture through RC overrides, then return.
+//!
+//! Time is the vehicle's clock (`time_boot_ms` of its pose telemetry), so the loop
+//! runs the same at any `--speed` of the vehicle. Per pose received: the motion
+//! capture ([`super::mocap`]) may produce a measurement; the scenario's controller
+//! (`trc` or `dynamic_inversion`, built for the identified vehicle's channels) is
+//! stepped every `dt_s` up to that time with the newest measurement and the schedule's
+//! reference; the scenario's `[[injection]]` signals on plant inputs are added to the
+//! channels (seed 001 §3.3: a sweep on top of the command with authority K); every
+//! `1/rc_rate_hz` the four channels go out as RC_CHANNELS_OVERRIDE (1 roll, 2 pitch,
+//! 3 throttle, 4 yaw). On bad capture data the safety switch releases the override
+//! (the pilot's direct attitude mode, seed 001 §4.1.3) until the data is good again.
+
+use std::time::{Duration, Instant};
+
+use mavlink::dialects::common::{
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavState,
+    MavType, PARAM_SET_DATA, RC_CHANNELS_OVERRIDE_DATA,
+};
+use mavlink::{MavConnection, MavHeader, MavlinkVersion};
+use nalgebra::{UnitQuaternion, Vector3};
+use rotorlab_control::{Controller, Measurement, Reference};
+use rotorlab_sim::Scenario;
+use rotorlab_sim::injection::InjectionPoint;
+use rotorlab_sim::setpoints::ScheduleRunner;
+
+use super::mocap::{MocapModel, MocapTracker, Pose};
+use crate::LinkError;
+
+/// The columns of the ground station's log (one row per capture).
+pub const COLUMNS: [&str; 24] = [
+    "t",
+    "t_loop",
+    "x",
+    "y",
+    "z",
+    "yaw",
+    "vx",
+    "vy",
+    "vz",
+    "vx_sp",
+    "vy_sp",
+    "vz_sp",
+    "yaw_rate_sp",
+    "rc_roll_us",
+    "rc_pitch_us",
+    "rc_throttle_us",
+    "rc_yaw_us",
+    "inj_roll_us",
+    "inj_pitch_us",
+    "inj_throttle_us",
+    "inj_yaw_us",
+    "safety",
+    "roll",
+    "pitch",
+];
+
+/// How the ground station flies.
+#[derive(Debug, Clone)]
+pub struct StationOptions {
+    /// The link (`udpin:127.0.0.1:14550`: listen for the vehicle).
+    pub address: String,
+    /// Take-off altitude above home \[m\] before the outer loop starts.
+    pub takeoff_alt_m: f64,
+    /// RC override rate \[Hz\] (seed 001 §5.1: 20).
+    pub rc_rate_hz: f64,
+    /// Return (RTL) after the loop, else hold.
+    pub return_after: bool,
+    /// Motion capture model.
+    pub mocap: MocapModel,
+    /// Wall-clock limit for any waiting step \[s\].
+    pub step_timeout_s: f64,
+}
+
+/// The ground station.
+pub struct GroundStation<'a> {
+    scenario: &'a Scenario,
+    conn: Box<dyn MavConnection<MavMessage> + Send + Sync>,
+    controller: Box<dyn Controller>,
+    options: StationOptions,
+    /// The vehicle is ArduPilot (else a PX4-style endpoint).
+    ardupilot: bool,
+    last_heartbeat: Instant,
+    pose: Option<Pose>,
+    q: UnitQuaternion<f64>,
+    w_frd: Vector3<f64>,
+    armed: bool,
+    /// The vehicle's reported roll and pitch \[rad\].
+    att: (f64, f64),
+}
+
+impl std::fmt::Debug for GroundStation<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GroundStation")
+            .field("address", &self.options.address)
+            .finish()
+    }
+}
+
+fn io(what: &str, e: impl std::fmt::Display) -> LinkError {
+    LinkError::Io {
+        what: what.to_string(),
+        message: e.to_string(),
+    }
+}
+
+impl<'a> GroundStation<'a> {
+    /// Open the link and build the scenario's controller.
+    ///
+    /// # Errors
+    /// The link cannot be opened; the controller cannot be built.
+    pub fn open(scenario: &'a Scenario, options: StationOptions) -> Result<Self, LinkError> {
+        let mut conn = mavlink::connect::<MavMessage>(&options.address)
+            .map_err(|e| io(&format!("--connect {}", options.address), e))?;
+        conn.set_protocol_version(MavlinkVersion::V2);
+        conn.set_allow_recv_any_version(true);
+        let controller = rotorlab_sim::run::make_controller(scenario)?;
+        Ok(Self {
+            scenario,
+            conn: Box::new(conn),
+            controller,
+            options,
+            ardupilot: false,
+            last_heartbeat: Instant::now() - Duration::from_secs(10),
+            pose: None,
+            q: UnitQuaternion::identity(),
+            w_frd: Vector3::zeros(),
+            armed: false,
+            att: (0.0, 0.0),
+        })
+    }
+
+    fn send(&self, m: &MavMessage) -> Result<(), LinkError> {
+        let h = MavHeader {
+            system_id: 255,
+            component_id: 190,
+            sequence: 0,
+        };
+        self.conn.send(&h, m).map(|_| ()).map_err(|e| io("send", e))
+    }
+
+    /// Read one message (blocking up to the link's own timeout), keep the state,
+    /// send our heartbeat once a second; the message.
+    fn poll(&mut self) -> Result<Option<MavMessage>, LinkError> {
+        if self.last_heartbeat.elapsed() > Duration::from_secs(1) {
+            self.last_heartbeat = Instant::now();
+            self.send(&MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+                custom_mode: 0,
+                mavtype: MavType::MAV_TYPE_GCS,
+                autopilot: MavAutopilot::MAV_AUTOPILOT_INVALID,
+                base_mode: MavModeFlag::empty(),
+                system_status: MavState::MAV_STATE_ACTIVE,
+                mavlink_version: 3,
+            }))?;
+        }
+        let m = match self.conn.try_recv() {
+            Ok((_, m)) => m,
+            Err(mavlink::error::MessageReadError::Io(e))
+                if e.kind() == std::io::ErrorKind::WouldBlock =>
+            {
+                std::thread::sleep(Duration::from_micros(500));
+                return Ok(None);
+            }
+            Err(_) => return Ok(None),
+        };
+        match &m {
+            MavMessage::HEARTBEAT(h) if h.mavtype != MavType::MAV_TYPE_GCS => {
+                self.ardupilot = h.autopilot == MavAutopilot::MAV_AUTOPILOT_ARDUPILOTMEGA;
+                self.armed = h
+                    .base_mode
+                    .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
+            }
+            MavMessage::ATTITUDE_QUATERNION(a) => {
+                self.q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    f64::from(a.q1),
+                    f64::from(a.q2),
+                    f64::from(a.q3),
+                    f64::from(a.q4),
+                ));
+                self.w_frd = Vector3::new(
+                    f64::from(a.rollspeed),
+                    f64::from(a.pitchspeed),
+                    f64::from(a.yawspeed),
+                );
+            }
+            MavMessage::ATTITUDE(a) => self.att = (f64::from(a.roll), f64::from(a.pitch)),
+            MavMessage::LOCAL_POSITION_NED(p) => {
+                self.pose = Some(Pose {
+                    t_s: f64::from(p.time_boot_ms) / 1e3,
+                    p_ned: Vector3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z)),
+                    q_ned_from_frd: self.q,
+                });
+            }
+            _ => {}
+        }
+        Ok(Some(m))
+    }
+
+    fn wait(
+        &mut self,
+        what: &str,
+        mut done: impl FnMut(&Self, &MavMessage) -> bool,
+    ) -> Result<(), LinkError> {
+        let end = Instant::now() + Duration::from_secs_f64(self.options.step_timeout_s);
+        while Instant::now() < end {
+            if let Some(m) = self.poll()?
+                && done(self, &m)
+            {
+                return Ok(());
+            }
+        }
+        Err(io(
+            what,
+            format!("no answer within {} s", self.options.step_timeout_s),
+        ))
+    }
+
+    fn command(&mut self, cmd: MavCmd, p: [f32; 7]) -> Result<(), LinkError> {
+        for _ in 0..5 {
+            self.send(&MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+                param1: p[0],
+                param2: p[1],
+                param3: p[2],
+                param4: p[3],
+                param5: p[4],
+                param6: p[5],
+                param7: p[6],
+                command: cmd,
+                target_system: 1,
+                target_component: 1,
+                confirmation: 0,
+            }))?;
+            let end = Instant::now() + Duration::from_secs(1);
+            while Instant::now() < end {
+                if let Some(MavMessage::COMMAND_ACK(a)) = self.poll()?
+                    && a.command == cmd
+                {
+                    return if a.result == mavlink::dialects::common::MavResult::MAV_RESULT_ACCEPTED
+                    {
+                        Ok(())
+                    } else {
+                        Err(io(&format!("{cmd:?}"), format!("refused: {:?}", a.result)))
+                    };
+                }
+            }
+        }
+        Err(io(&format!("{cmd:?}"), "never acknowledged"))
+    }
+
+    fn param(&mut self, id: &str, v: f32) -> Result<(), LinkError> {
+        self.send(&MavMessage::PARAM_SET(PARAM_SET_DATA {
+            param_value: v,
+            target_system: 1,
+            target_component: 1,
+            param_id: id.into(),
+            param_type: mavlink::dialects::common::MavParamType::MAV_PARAM_TYPE_REAL32,
+        }))?;
+        self.wait(&format!("PARAM_SET {id}"), |_, m| matches!(m, MavMessage::PARAM_VALUE(p) if p.param_id.to_str().unwrap_or("") == id))
+    }
+
+    /// Mode by name: PX4 (main, sub) or ArduCopter numbers.
+    fn set_mode(&mut self, mode: &str) -> Result<(), LinkError> {
+        let (main, sub) = match (self.ardupilot, mode) {
+            (false, "stabilized") => (7.0, 0.0),
+            (false, "rtl") => (4.0, 5.0),
+            (false, "hold") => (4.0, 3.0),
+            (true, "stabilized") => (0.0, 0.0),
+            (true, "guided") => (4.0, 0.0),
+            (true, "rtl") => (6.0, 0.0),
+            (true, "hold") => (5.0, 0.0),
+            _ => return Err(io("mode", format!("no mode {mode}"))),
+        };
+        self.command(
+            MavCmd::MAV_CMD_DO_SET_MODE,
+            [1.0, main, sub, 0.0, 0.0, 0.0, 0.0],
+        )
+    }
+
+    fn rc(&self, ch: [u16; 4]) -> Result<(), LinkError> {
+        self.send(&MavMessage::RC_CHANNELS_OVERRIDE(
+            RC_CHANNELS_OVERRIDE_DATA {
+                chan1_raw: ch[0],
+                chan2_raw: ch[1],
+                chan3_raw: ch[2],
+                chan4_raw: ch[3],
+                chan5_raw: u16::MAX,
+                chan6_raw: u16::MAX,
+                chan7_raw: u16::MAX,
+                chan8_raw: u16::MAX,
+                target_system: 1,
+                target_component: 1,
+                ..Default::default()
+            },
+        ))
+    }
+
+    /// Fly: connect, configure, take off, the outer loop for the scenario's duration,
+    /// then return (or hold). `row` receives each log row; `say` the progress.
+    ///
+    /// # Errors
+    /// A step the vehicle does not answer or refuses; a failing controller.
+    pub fn fly(
+        &mut self,
+        row: &mut dyn FnMut(&[f64]) -> Result<(), LinkError>,
+        say: &mut dyn FnMut(&str),
+    ) -> Result<(), LinkError> {
+        self.wait(
+            "the vehicle's HEARTBEAT",
+            |_, m| matches!(m, MavMessage::HEARTBEAT(h) if h.mavtype != MavType::MAV_TYPE_GCS),
+        )?;
+        say(if self.ardupilot {
+            "connected to ArduPilot"
+        } else {
+            "connected to a PX4-style vehicle"
+        });
+        let ident = self.scenario.plant.identified().ok_or_else(|| {
+            io(
+                "scenario",
+                "the vehicle must be an identified vehicle (its channels and stick maps)",
+            )
+        })?;
+        if !self.ardupilot {
+            // The stick scaling of seed 001 Table 4.2 on the vehicle: θ_max, ψ̇_max and
+            // the hover throttle as centre stick.
+            let tilt = ident
+                .channel(rotorlab_vehicle::identified::PITCH)
+                .max_angle_rad()
+                .unwrap_or(30f64.to_radians());
+            let yaw = ident.channel(rotorlab_vehicle::identified::YAW).stick();
+            let thr = ident
+                .channel(rotorlab_vehicle::identified::THROTTLE)
+                .stick();
+            self.param("MPC_MAN_TILT_MAX", tilt.to_degrees() as f32)?;
+            self.param("MPC_MAN_Y_MAX", yaw.full_scale.to_degrees() as f32)?;
+            self.param("RC3_TRIM", thr.bias_us as f32)?;
+            for id in [31.0, 32.0] {
+                self.command(
+                    MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL,
+                    [
+                        id,
+                        self.options.mocap.period_s as f32 * 1e6,
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.0,
+                    ],
+                )?;
+            }
+        }
+        self.wait("position telemetry", |s, _| s.pose.is_some())?;
+        let home_alt = 0.0;
+        if self.ardupilot {
+            self.set_mode("guided")?;
+        }
+        self.command(
+            MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        )?;
+        let alt = self.options.takeoff_alt_m as f32;
+        let p7 = if self.ardupilot { alt } else { f32::NAN };
+        if !self.ardupilot {
+            self.param("MIS_TAKEOFF_ALT", alt)?;
+        }
+        self.command(
+            MavCmd::MAV_CMD_NAV_TAKEOFF,
+            [0.0, 0.0, 0.0, f32::NAN, f32::NAN, f32::NAN, p7],
+        )?;
+        let target_z = home_alt - self.options.takeoff_alt_m;
+        self.wait("take-off", |s, _| {
+            s.pose.is_some_and(|p| (p.p_ned.z - target_z).abs() < 0.15)
+        })?;
+        say("at the take-off altitude: starting the outer loop");
+        let trims = [0, 1, 2, 3].map(|i| ident.channel(i).stick().bias_us.round() as u16);
+        self.rc(trims)?;
+        self.set_mode("stabilized")?;
+        self.outer_loop(row, say)?;
+        self.rc([0; 4])?;
+        if self.options.return_after {
+            self.set_mode("rtl")?;
+            say("returning");
+            let t = self.options.step_timeout_s;
+            self.options.step_timeout_s = t.max(120.0);
+            self.wait("landing", |s, _| !s.armed)?;
+            say("landed and disarmed");
+        } else {
+            self.set_mode("hold")?;
+        }
+        Ok(())
+    }
+
+    fn outer_loop(
+        &mut self,
+        row: &mut dyn FnMut(&[f64]) -> Result<(), LinkError>,
+        say: &mut dyn FnMut(&str),
+    ) -> Result<(), LinkError> {
+        let s = self.scenario;
+        let dt = s.dt_s;
+        let mut tracker = MocapTracker::new(
+            self.options.mocap.clone(),
+            rotorlab_sim::streams::stream(s.seed, "link.groundstation.mocap"),
+        );
+        let mut schedule = ScheduleRunner::new(s.schedule.clone());
+        let t0 = self.pose.map_or(0.0, |p| p.t_s);
+        let mut t_ctrl = t0;
+        let mut next_rc = t0;
+        let mut meas: Option<Measurement> = None;
+        let mut cmd = [0.0f64; 4];
+        let mut safety = false;
+        let mut last_pose_t = f64::NEG_INFINITY;
+        let end = t0 + s.n_steps as f64 * dt;
+        let wall_end = Instant::now()
+            + Duration::from_secs_f64(self.options.step_timeout_s + s.n_steps as f64 * dt * 2.0);
+        while t_ctrl < end {
+            if Instant::now() > wall_end {
+                return Err(io("outer loop", "the vehicle's telemetry stopped"));
+            }
+            self.poll()?;
+            let Some(pose) = self.pose else { continue };
+            if pose.t_s <= last_pose_t {
+                continue;
+            }
+            last_pose_t = pose.t_s;
+            tracker.offer(pose, true);
+            if let Some(m) = tracker.arrived(pose.t_s, self.w_frd) {
+                meas = Some(m);
+            }
+            // Before the first capture arrives there is nothing to switch from.
+            let bad = meas.is_some() && tracker.bad(pose.t_s);
+            if bad != safety {
+                safety = bad;
+                say(if bad {
+                    "safety switch: motion capture lost, override released"
+                } else {
+                    "motion capture good again: override resumed"
+                });
+                if bad {
+                    self.rc([0; 4])?;
+                    self.controller.reset();
+                }
+            }
+            let Some(m) = meas else { continue };
+            let mut reference = Reference::Position(rotorlab_control::Setpoint::hold(m.p_ned, 0.0));
+            while t_ctrl + dt <= pose.t_s + 1e-9 && t_ctrl < end {
+                let tl = t_ctrl - t0;
+                reference = schedule.at(tl, &m.p_ned);
+                let mm = Measurement { t: tl, ..m };
+                let out = self
+                    .controller
+                    .update(&mm, &reference)
+                    .map_err(|e| io("controller", e))?;
+                cmd.copy_from_slice(&out.omega_rad_s[..4]);
+                t_ctrl += dt;
+            }
+            let tl = t_ctrl - t0;
+            let mut inj = [0.0f64; 4];
+            for i in &s.injections {
+                if let InjectionPoint::Input(k) = i.point
+                    && k < 4
+                {
+                    inj[k] += i.at(tl);
+                }
+            }
+            let ch = [0, 1, 2, 3].map(|k| (cmd[k] + inj[k]).round().clamp(800.0, 2200.0) as u16);
+            if !safety && pose.t_s + 1e-9 >= next_rc {
+                next_rc = pose.t_s + 1.0 / self.options.rc_rate_hz;
+                self.rc(ch)?;
+            }
+            let (vsp, yr) = match reference {
+                Reference::Velocity(v) => (v.v_ned, v.yaw_rate),
+                _ => (Vector3::from_element(f64::NAN), f64::NAN),
+            };
+            let (_, _, yaw) = m.q_ned_from_frd.euler_angles();
+            row(&[
+                pose.t_s,
+                tl,
+                m.p_ned.x,
+                m.p_ned.y,
+                m.p_ned.z,
+                yaw,
+                m.v_ned.x,
+                m.v_ned.y,
+                m.v_ned.z,
+                vsp.x,
+                vsp.y,
+                vsp.z,
+                yr,
+                f64::from(ch[0]),
+                f64::from(ch[1]),
+                f64::from(ch[2]),
+                f64::from(ch[3]),
+                inj[0],
+                inj[1],
+                inj[2],
+                inj[3],
+                f64::from(u8::from(safety)),
+                self.att.0,
+                self.att.1,
+            ])?;
+        }
+        say("outer loop done");
+        Ok(())
+    }
+}
