@@ -10,11 +10,11 @@ use std::time::Duration;
 
 use peers::{Log, finish_serve, repo, serve};
 
-#[test]
-fn the_ground_station_flies_the_trc_through_rc_overrides() {
-    let dir = tempfile::tempdir().unwrap();
-    let gs_log = dir.path().join("gs");
-    let veh_log = dir.path().join("vehicle");
+/// Fly `scenario` with the ground station against `rotorlab serve --mavlink` at 3×;
+/// the ground station's stderr and both logs.
+fn fly(scenario: &str, dir: &std::path::Path) -> (String, Log, Log) {
+    let gs_log = dir.join("gs");
+    let veh_log = dir.join("vehicle");
     // A free UDP port for the ground station to listen on.
     let port = std::net::UdpSocket::bind("127.0.0.1:0")
         .unwrap()
@@ -24,7 +24,7 @@ fn the_ground_station_flies_the_trc_through_rc_overrides() {
     let gs = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
         .args([
             "groundstation",
-            "scenarios/seed001-groundstation-trc.toml",
+            scenario,
             "--connect",
             &format!("udpin:127.0.0.1:{port}"),
             "--log",
@@ -51,9 +51,18 @@ fn the_ground_station_flies_the_trc_through_rc_overrides() {
     assert!(gs_ok, "groundstation failed: {gs_err}\nvehicle: {veh_err}");
     assert!(veh_ok, "serve failed: {veh_err}");
     assert!(gs_err.contains("landed and disarmed"), "{gs_err}");
-    assert!(!gs_err.contains("safety switch"), "{gs_err}");
+    (
+        gs_err,
+        Log::read(&gs_log.join("log.csv")),
+        Log::read(&veh_log.join("log.csv")),
+    )
+}
 
-    let log = Log::read(&gs_log.join("log.csv"));
+#[test]
+fn the_ground_station_flies_the_trc_through_rc_overrides() {
+    let dir = tempfile::tempdir().unwrap();
+    let (gs_err, log, vlog) = fly("scenarios/seed001-groundstation-trc.toml", dir.path());
+    assert!(!gs_err.contains("safety switch"), "{gs_err}");
     let (t, vx, z) = (log.col("t_loop"), log.col("vx"), log.col("z"));
     // 1 m/s commanded from 2 s to 8 s: the TRC's command filter (τ = 0.7 s) settles in
     // about 3τ; from 5 s to 8 s the captured forward speed stays within 0.15 m/s of it.
@@ -78,7 +87,6 @@ fn the_ground_station_flies_the_trc_through_rc_overrides() {
         }
     }
     // The vehicle's log: landed at home after the return.
-    let vlog = Log::read(&veh_log.join("log.csv"));
     let (x, y, zz) = (vlog.col("x"), vlog.col("y"), vlog.col("z"));
     let n = x.len() - 1;
     assert!(
@@ -88,4 +96,47 @@ fn the_ground_station_flies_the_trc_through_rc_overrides() {
         y[n],
         zz[n]
     );
+}
+
+#[test]
+fn a_motion_capture_dropout_trips_the_safety_switch_and_the_loop_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        std::fs::read_to_string(repo().join("scenarios/seed001-groundstation-trc.toml")).unwrap();
+    let text = text.replace(
+        "position_noise_m = 0.001",
+        "position_noise_m = 0.001\ndropouts = [[6.0, 6.6]]",
+    );
+    let path = dir.path().join("dropout.toml");
+    std::fs::write(&path, text).unwrap();
+    let (gs_err, log, _) = fly(path.to_str().unwrap(), dir.path());
+    let lost = gs_err
+        .find("safety switch: motion capture lost")
+        .expect("the switch tripped");
+    let back = gs_err
+        .find("motion capture good again")
+        .expect("the loop resumed");
+    assert!(lost < back, "{gs_err}");
+    let (t, safety, vx) = (log.col("t_loop"), log.col("safety"), log.col("vx"));
+    // Last capture before the dropout at 5.99 s; silent for more than 0.2 s (the
+    // timeout) + 0.01 s (latency): the switch is on from 6.21 s to the first capture
+    // after it (6.6 s + 0.01 s latency).
+    for (t, s) in t.iter().zip(&safety) {
+        if *t > 6.25 && *t < 6.6 {
+            assert_eq!(*s, 1.0, "safety at {t} s");
+        }
+        if *t < 6.15 || *t > 6.65 {
+            assert_eq!(*s, 0.0, "safety at {t} s");
+        }
+    }
+    // Resumed with the velocity across the gap: no transient beyond 1.3 m/s, and back
+    // within 0.15 m/s of the 1 m/s command from 7 s to 8 s.
+    for (t, v) in t.iter().zip(&vx) {
+        if *t > 6.6 && *t < 8.0 {
+            assert!(*v < 1.3, "{v} m/s at {t} s");
+        }
+        if *t > 7.0 && *t < 8.0 {
+            assert!((v - 1.0).abs() < 0.15, "{v} m/s at {t} s");
+        }
+    }
 }

@@ -8,6 +8,9 @@
 //! ATT_POS_MOCAP) goes through the same latency and differentiator with no noise
 //! added.
 //!
+//! After a gap in the captures the differentiator restarts from the mean velocity
+//! across the gap.
+//!
 //! The safety switch (seed 001 §4.1.3) reads [`MocapTracker::bad`]: no capture for
 //! longer than the timeout, or a capture that jumps more than `max_jump_m` from the last.
 
@@ -159,8 +162,22 @@ impl MocapTracker {
             self.queue.pop_front();
             if let Some(l) = self.last {
                 self.jumped = (front.p_ned - l.p_ned).norm() > self.model.max_jump_m;
+                // After a gap (a dropout) the differentiator restarts from the mean
+                // velocity across it, not from a one-period difference of the whole gap.
+                let gap = front.t_s - l.t_s;
+                if gap > 1.5 * self.model.period_s {
+                    self.diff
+                        .restart(front.p_ned, (front.p_ned - l.p_ned) / gap);
+                }
             }
-            let v = self.diff.update(front.p_ned);
+            let restarted = self
+                .last
+                .is_some_and(|l| front.t_s - l.t_s > 1.5 * self.model.period_s);
+            let v = if restarted {
+                self.diff.rate()
+            } else {
+                self.diff.update(front.p_ned)
+            };
             self.last = Some(front);
             out = Some(Measurement {
                 t: now_s,
@@ -236,6 +253,10 @@ mod tests {
             let _ = m.arrived(t, Vector3::zeros());
         }
         assert!(m.bad(1.3), "silent since 0.99 s");
+        // After the gap the velocity restarts from the mean across it (2 m/s), not from
+        // the whole gap's displacement in one period.
+        let after = m.arrived(1.53, Vector3::zeros()).unwrap();
+        assert!((after.v_ned.x - 2.0).abs() < 1e-9, "{}", after.v_ned.x);
         // A 5 m jump is bad at once.
         m.offer(pose(1.6, 8.0), true);
         m.arrived(1.7, Vector3::zeros());

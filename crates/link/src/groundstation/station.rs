@@ -422,12 +422,14 @@ impl<'a> GroundStation<'a> {
                 continue;
             }
             last_pose_t = pose.t_s;
-            tracker.offer(pose, true);
-            if let Some(m) = tracker.arrived(pose.t_s, self.w_frd) {
+            // Motion capture in the loop's time (its dropout windows are the scenario's).
+            let now = pose.t_s - t0;
+            tracker.offer(Pose { t_s: now, ..pose }, true);
+            if let Some(m) = tracker.arrived(now, self.w_frd) {
                 meas = Some(m);
             }
             // Before the first capture arrives there is nothing to switch from.
-            let bad = meas.is_some() && tracker.bad(pose.t_s);
+            let bad = meas.is_some() && tracker.bad(now);
             if bad != safety {
                 safety = bad;
                 say(if bad {
@@ -446,6 +448,12 @@ impl<'a> GroundStation<'a> {
                 let tl = t_ctrl - t0;
                 reference = schedule.at(tl, &m.p_ned);
                 let mm = Measurement { t: tl, ..m };
+                // A controller integrating on stale data would wind up: hold it while
+                // the override is released.
+                if safety {
+                    t_ctrl += dt;
+                    continue;
+                }
                 let out = self
                     .controller
                     .update(&mm, &reference)

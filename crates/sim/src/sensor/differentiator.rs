@@ -58,6 +58,13 @@ where
         self.rate
     }
 
+    /// Restart at sample `x` with rate `rate` (after a gap in the samples: the next
+    /// update differences against `x`).
+    pub fn restart(&mut self, x: T, rate: T) {
+        self.prev = Some(x);
+        self.rate = rate;
+    }
+
     /// The current rate.
     #[must_use]
     pub fn rate(&self) -> T {
