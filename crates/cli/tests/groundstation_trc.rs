@@ -140,3 +140,42 @@ fn a_motion_capture_dropout_trips_the_safety_switch_and_the_loop_resumes() {
         }
     }
 }
+
+#[test]
+fn a_sweep_injected_on_the_pitch_channel_is_identified_from_the_ground_station_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, log, _) = fly("scenarios/seed001-groundstation-sweep.toml", dir.path());
+    // The log carries the injection beside the channel it was added to.
+    let inj = log.col("inj_pitch_us");
+    let peak = inj.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!((peak - 120.0).abs() < 1.0, "sweep peak {peak} µs");
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorlab"))
+        .args([
+            "identify",
+            "freq",
+            dir.path().join("gs/log.csv").to_str().unwrap(),
+            "--time",
+            "t_loop",
+            "--input",
+            "rc_pitch_us",
+            "--output",
+            "pitch",
+            "--out",
+            dir.path().join("frf").to_str().unwrap(),
+        ])
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The stick-to-pitch response is coherent (γ² ≥ 0.6) from 1 to 10 rad/s.
+    let frf = Log::read(&dir.path().join("frf/frf.csv"));
+    for (w, c) in frf.col("omega_rad_s").iter().zip(frf.col("coherence")) {
+        if (1.0..=10.0).contains(w) {
+            assert!(c >= 0.6, "coherence {c} at {w} rad/s");
+        }
+    }
+}
