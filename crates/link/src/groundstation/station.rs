@@ -334,30 +334,39 @@ impl<'a> GroundStation<'a> {
             self.param("MPC_MAN_TILT_MAX", tilt.to_degrees() as f32)?;
             self.param("MPC_MAN_Y_MAX", yaw.full_scale.to_degrees() as f32)?;
             self.param("RC3_TRIM", thr.bias_us as f32)?;
-            for id in [31.0, 32.0] {
-                self.command(
-                    MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL,
-                    [
-                        id,
-                        self.options.mocap.period_s as f32 * 1e6,
-                        0.0,
-                        0.0,
-                        0.0,
-                        0.0,
-                        0.0,
-                    ],
-                )?;
-            }
+        }
+        // The pose at the capture rate (ArduPilot honours the same command).
+        for id in [31.0, 32.0] {
+            let us = self.options.mocap.period_s as f32 * 1e6;
+            self.command(
+                MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL,
+                [id, us, 0.0, 0.0, 0.0, 0.0, 0.0],
+            )?;
         }
         self.wait("position telemetry", |s, _| s.pose.is_some())?;
         let home_alt = 0.0;
         if self.ardupilot {
             self.set_mode("guided")?;
         }
-        self.command(
-            MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
-            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        )?;
+        // An autopilot refuses to arm until its estimator is ready (ArduCopter: about
+        // 40 s after boot, once the EKF uses GPS): ask again every second.
+        let end = Instant::now() + Duration::from_secs_f64(self.options.step_timeout_s);
+        loop {
+            match self.command(
+                MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+                [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ) {
+                Ok(()) => break,
+                Err(e) if Instant::now() > end => return Err(e),
+                Err(_) => {
+                    let pause = Instant::now() + Duration::from_secs(1);
+                    while Instant::now() < pause {
+                        self.poll()?;
+                    }
+                }
+            }
+        }
+        say("armed");
         let alt = self.options.takeoff_alt_m as f32;
         let p7 = if self.ardupilot { alt } else { f32::NAN };
         if !self.ardupilot {
