@@ -234,3 +234,38 @@ fn stabilized_throttle_is_hover_at_centre() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn altitude_mode_holds_inside_the_ten_percent_band_and_climbs_beyond_it() {
+    let mut a = ap();
+    a.request(Request::Arm, &at(0.0, [0.0; 3])).unwrap();
+    let v = at(1.0, [0.0, 0.0, -2.0]);
+    a.request(Request::SetMode(FlightMode::Altitude), &v)
+        .unwrap();
+    let held = |r: Option<Reference>| match r {
+        Some(Reference::Attitude(s)) => match s.vertical {
+            VerticalSetpoint::Altitude { z_ned } => z_ned,
+            other => panic!("{other:?}"),
+        },
+        other => panic!("{other:?}"),
+    };
+    // The change of the held altitude over 1 s at `throttle`.
+    let climb = |a: &mut Autopilot, throttle: f64, t0: f64| {
+        a.request(
+            Request::Sticks(Sticks {
+                throttle,
+                ..Sticks::CENTRED
+            }),
+            &at(t0, [0.0, 0.0, -2.0]),
+        )
+        .unwrap();
+        let z0 = held(a.reference(&at(t0, [0.0, 0.0, -2.0]), None));
+        let z1 = held(a.reference(&at(t0 + 1.0, [0.0, 0.0, -2.0]), None));
+        z0 - z1
+    };
+    // 0.59: inside ±10 % of centre (seed 001 §4.1): the held altitude does not move.
+    assert_eq!(climb(&mut a, 0.59, 2.0), 0.0);
+    // Full throttle for 1 s: MPC_Z_VEL_MAX_UP = 3 m/s higher.
+    let dz = climb(&mut a, 1.0, 4.0);
+    assert!((dz - 3.0).abs() < 1e-9, "{dz}");
+}

@@ -7,8 +7,10 @@
 //! collective by a climb rate (`MPC_Z_VEL_MAX_UP/DN`) integrated into the held
 //! altitude; Position commands horizontal velocity in the heading frame
 //! (`MPC_VEL_MANUAL`, `v_n = cos ψ·u − sin ψ·v`, `v_e = sin ψ·u + cos ψ·v`) and holds
-//! the position where the sticks are released. A throttle within ±5 % of centre
-//! commands no climb; the other sticks within ±2 % are released.
+//! the position where the sticks are released. A throttle within ±10 % of the full
+//! range about centre commands no climb (seed 001 §4.1: "AltHold mode helps the IRIS+
+//! to hover when the stick position is between +/- 10 % from the trim"; ArduCopter's
+//! `THR_DZ` of 100 µs); the other sticks within ±2 % are released.
 
 use nalgebra::Vector3;
 use rotorlab_control::{Reference, Setpoint, VerticalSetpoint};
@@ -18,7 +20,7 @@ use super::mission::MissionItem;
 use super::modes::FlightMode;
 
 /// Throttle band about centre that commands no climb.
-const THROTTLE_DEADBAND: f64 = 0.05;
+const THROTTLE_DEADBAND: f64 = 0.1;
 /// Stick band about centre that is released.
 const STICK_DEADBAND: f64 = 0.02;
 /// Vertical distance at which a take-off or a return climb is complete \[m\].
