@@ -188,9 +188,17 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
                 bail!("{e}");
             }
         };
-        // A wait that ended without a connection has no run to keep.
+        // A wait that ended without a connection has no run to keep: its staging is
+        // dropped, and a restart directory made for it is removed again if empty.
         if connected && let Some(l) = log {
             l.commit()?;
+        } else if let Some(l) = log {
+            drop(l);
+            if run > 0
+                && let Some(d) = args.log.as_deref()
+            {
+                let _ = std::fs::remove_dir(d.join(format!("restart-{run}")));
+            }
         }
         match ended {
             Ended::Idle => break,

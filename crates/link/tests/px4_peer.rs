@@ -246,7 +246,12 @@ fn lockstep_and_sensors_at_rest() {
     assert_eq!(c.heartbeats, 1);
     assert!(c.free_frames <= 5, "{c:?}");
     assert_eq!((c.restarts, c.not_lockstep), (0, 0));
-    assert_eq!(ends, vec![Ended::Idle]);
+    // The run ends idle; the peer's closing its socket may be seen first (which of the
+    // two comes first depends on the scheduling of the two threads).
+    assert!(
+        ends == vec![Ended::Idle] || ends == vec![Ended::Disconnected, Ended::Idle],
+        "{ends:?}"
+    );
     assert!(matches!(
         events[0],
         Event::Connected {

@@ -88,6 +88,10 @@ pub struct GroundStation<'a> {
     armed: bool,
     /// The vehicle's reported roll and pitch \[rad\].
     att: (f64, f64),
+    /// The vehicle's reported vertical speed (NED) [m/s].
+    vz: f64,
+    /// The vehicle's STATUSTEXT lines not yet told.
+    texts: Vec<String>,
 }
 
 impl std::fmt::Debug for GroundStation<'_> {
@@ -128,6 +132,8 @@ impl<'a> GroundStation<'a> {
             w_frd: Vector3::zeros(),
             armed: false,
             att: (0.0, 0.0),
+            vz: 0.0,
+            texts: Vec::new(),
         })
     }
 
@@ -186,11 +192,15 @@ impl<'a> GroundStation<'a> {
             }
             MavMessage::ATTITUDE(a) => self.att = (f64::from(a.roll), f64::from(a.pitch)),
             MavMessage::LOCAL_POSITION_NED(p) => {
+                self.vz = f64::from(p.vz);
                 self.pose = Some(Pose {
                     t_s: f64::from(p.time_boot_ms) / 1e3,
                     p_ned: Vector3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z)),
                     q_ned_from_frd: self.q,
                 });
+            }
+            MavMessage::STATUSTEXT(t) => {
+                self.texts.push(t.text.to_str().unwrap_or("").to_string());
             }
             _ => {}
         }
@@ -240,7 +250,14 @@ impl<'a> GroundStation<'a> {
                     {
                         Ok(())
                     } else {
-                        Err(io(&format!("{cmd:?}"), format!("refused: {:?}", a.result)))
+                        let why = self
+                            .texts
+                            .last()
+                            .map_or(String::new(), |t| format!(" ({t})"));
+                        Err(io(
+                            &format!("{cmd:?}"),
+                            format!("refused: {:?}{why}", a.result),
+                        ))
                     };
                 }
             }
@@ -335,8 +352,9 @@ impl<'a> GroundStation<'a> {
             self.param("MPC_MAN_Y_MAX", yaw.full_scale.to_degrees() as f32)?;
             self.param("RC3_TRIM", thr.bias_us as f32)?;
         }
-        // The pose at the capture rate (ArduPilot honours the same command).
-        for id in [31.0, 32.0] {
+        // The pose at the capture rate, and the attitude for the log (ArduPilot honours
+        // the same command; it streams none of them unasked).
+        for id in [30.0, 31.0, 32.0] {
             let us = self.options.mocap.period_s as f32 * 1e6;
             self.command(
                 MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL,
@@ -351,6 +369,7 @@ impl<'a> GroundStation<'a> {
         // An autopilot refuses to arm until its estimator is ready (ArduCopter: about
         // 40 s after boot, once the EKF uses GPS): ask again every second.
         let end = Instant::now() + Duration::from_secs_f64(self.options.step_timeout_s);
+        let mut last_refusal: Option<String> = None;
         loop {
             match self.command(
                 MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
@@ -358,13 +377,22 @@ impl<'a> GroundStation<'a> {
             ) {
                 Ok(()) => break,
                 Err(e) if Instant::now() > end => return Err(e),
-                Err(_) => {
+                Err(e) => {
+                    // Tell each distinct refusal once (the autopilot's reason).
+                    let text = e.to_string();
+                    if last_refusal.as_deref() != Some(text.as_str()) {
+                        say(&format!("arming: {text}; asking again"));
+                        last_refusal = Some(text);
+                    }
                     let pause = Instant::now() + Duration::from_secs(1);
                     while Instant::now() < pause {
                         self.poll()?;
                     }
                 }
             }
+        }
+        for t in std::mem::take(&mut self.texts) {
+            say(&format!("vehicle: {t}"));
         }
         say("armed");
         let alt = self.options.takeoff_alt_m as f32;
@@ -377,9 +405,14 @@ impl<'a> GroundStation<'a> {
             [0.0, 0.0, 0.0, f32::NAN, f32::NAN, f32::NAN, p7],
         )?;
         let target_z = home_alt - self.options.takeoff_alt_m;
+        // At the altitude and no longer climbing: the capture's velocity starts from
+        // rest, so a loop started in the climb would first push the throttle down.
         self.wait("take-off", |s, _| {
-            s.pose.is_some_and(|p| (p.p_ned.z - target_z).abs() < 0.15)
+            s.pose.is_some_and(|p| (p.p_ned.z - target_z).abs() < 0.15) && s.vz.abs() < 0.1
         })?;
+        for t in std::mem::take(&mut self.texts) {
+            say(&format!("vehicle: {t}"));
+        }
         say("at the take-off altitude: starting the outer loop");
         let trims = [0, 1, 2, 3].map(|i| ident.channel(i).stick().bias_us.round() as u16);
         self.rc(trims)?;

@@ -340,7 +340,7 @@ impl<'a> Px4Lockstep<'a> {
         let imu = s.imu.sample(&truth.w_frd, f_frd);
         let mag_ned = s.mag.sample_ned();
         let reading = hil_sensor(
-            &imu.accel_frd,
+            &super::sensors::saturate_accel(&imu.accel_frd),
             &imu.gyro_frd,
             &truth.q_ned_from_frd,
             &mag_ned,

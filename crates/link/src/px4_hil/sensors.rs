@@ -16,6 +16,13 @@
 //! 0.4326) gauss. PX4 compares the measured field with its own WMM tables
 //! (`COM_ARM_MAG_STR`), so another home needs its own field (`mag_ned_gauss`).
 //!
+//! The accelerometer saturates at ±16 g per axis ([`ACCEL_RANGE_M_S2`]), as PX4's
+//! simulated one does: PX4's `SimulatorMavlink` stores the reading as an int16 at g/2048
+//! per count (a ±16 g range) without clamping, so a larger value wraps round and changes
+//! sign. A touchdown faster than about 0.59 m/s stops the vehicle within one physics
+//! step, and the mean specific force over a 4 ms frame then exceeds 16 g: unclamped, PX4
+//! read −18.2 g as +13.8 g, its height estimate jumped and the vehicle bounced.
+//!
 //! ISA troposphere (ICAO Doc 7488, up to 11 km): `T = 288.15 K − 0.0065 K/m · h`,
 //! `p = 101 325 Pa · (T/288.15 K)^5.255 88` (the exponent `g₀M/(R L)` = 9.806 65 ·
 //! 0.028 964 4 / (8.314 32 · 0.0065)).
@@ -28,6 +35,15 @@ use rand_distr::{Distribution, StandardNormal};
 use rotorlab_sim::sensor::ImuSpec;
 
 use crate::LinkError;
+
+/// Range of the simulated accelerometer per axis: ±16 g [m/s²] (module documentation).
+pub const ACCEL_RANGE_M_S2: f64 = 16.0 * 9.80665;
+
+/// The accelerometer reading saturated at ±[`ACCEL_RANGE_M_S2`] per axis.
+#[must_use]
+pub fn saturate_accel(f_frd: &Vector3<f64>) -> Vector3<f64> {
+    f_frd.map(|a| a.clamp(-ACCEL_RANGE_M_S2, ACCEL_RANGE_M_S2))
+}
 use crate::frames::{Geodetic, GpsVelocity, Home, hil_gps_velocity};
 
 /// ISA sea-level pressure \[Pa\].
@@ -330,6 +346,13 @@ impl Gps {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
+
+    #[test]
+    fn the_accelerometer_saturates_at_sixteen_g() {
+        // A touchdown spike of −18.2 g (a 0.67 m/s touchdown in a 4 ms frame) reads −16 g.
+        let f = saturate_accel(&Vector3::new(0.5, -200.0, -178.5));
+        assert_eq!(f, Vector3::new(0.5, -156.9064, -156.9064));
+    }
 
     /// ISA reference values (ICAO Doc 7488 table): 1000 m → 89 874.6 Pa and 281.65 K;
     /// 500 m → 95 461 Pa (within 1 Pa); altitude back from pressure within 1 mm.
