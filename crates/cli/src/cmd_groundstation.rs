@@ -36,6 +36,11 @@ pub struct GroundstationArgs {
     /// Capture silence that trips the safety switch [s].
     #[arg(long, default_value_t = 0.2)]
     pub mocap_timeout_s: f64,
+    /// A motion-capture system's MAVLink link (e.g. udpin:127.0.0.1:14600) sending
+    /// ATT_POS_MOCAP or VISION_POSITION_ESTIMATE in local NED: its poses replace the
+    /// simulated capture.
+    #[arg(long, value_name = "ADDR")]
+    pub mocap: Option<String>,
     /// Hold after the loop instead of returning to launch and landing.
     #[arg(long)]
     pub no_return: bool,
@@ -82,6 +87,7 @@ pub fn run(args: &GroundstationArgs) -> anyhow::Result<ExitCode> {
             args.mocap_timeout_s,
         ),
         step_timeout_s: args.step_timeout_s,
+        mocap_address: args.mocap.clone(),
     };
     let mut gs = GroundStation::open(&scenario, options)?;
     eprintln!(

@@ -9,7 +9,9 @@
 //! reference; the scenario's `[[injection]]` signals on plant inputs are added to the
 //! channels (seed 001 §3.3: a sweep on top of the command with authority K); every
 //! `1/rc_rate_hz` the four channels go out as RC_CHANNELS_OVERRIDE (1 roll, 2 pitch,
-//! 3 throttle, 4 yaw). On bad capture data the safety switch releases the override
+//! 3 throttle, 4 yaw). With a motion-capture link (`mocap_address`) its ATT_POS_MOCAP or
+//! VISION_POSITION_ESTIMATE poses are the captures instead of the simulated ones. On bad
+//! capture data the safety switch releases the override
 //! (the pilot's direct attitude mode, seed 001 §4.1.3) until the data is good again.
 
 use std::time::{Duration, Instant};
@@ -71,12 +73,21 @@ pub struct StationOptions {
     pub mocap: MocapModel,
     /// Wall-clock limit for any waiting step \[s\].
     pub step_timeout_s: f64,
+    /// A motion-capture system's link (ATT_POS_MOCAP or VISION_POSITION_ESTIMATE in
+    /// local NED): its poses replace the simulated capture. `None`: simulate it from
+    /// the vehicle's pose telemetry.
+    pub mocap_address: Option<String>,
 }
 
 /// The ground station.
 pub struct GroundStation<'a> {
     scenario: &'a Scenario,
     conn: Box<dyn MavConnection<MavMessage> + Send + Sync>,
+    /// The motion-capture system's link, if one is given.
+    mocap_conn: Option<Box<dyn MavConnection<MavMessage> + Send + Sync>>,
+    /// The newest pose from it (position NED, attitude) and a count of poses received.
+    external: Option<(Vector3<f64>, UnitQuaternion<f64>)>,
+    external_count: u64,
     controller: Box<dyn Controller>,
     options: StationOptions,
     /// The vehicle is ArduPilot (else a PX4-style endpoint).
@@ -120,9 +131,20 @@ impl<'a> GroundStation<'a> {
         conn.set_protocol_version(MavlinkVersion::V2);
         conn.set_allow_recv_any_version(true);
         let controller = rotorlab_sim::run::make_controller(scenario)?;
+        let mocap_conn = match &options.mocap_address {
+            Some(a) => {
+                let c = mavlink::connect::<MavMessage>(a)
+                    .map_err(|e| io(&format!("--mocap {a}"), e))?;
+                Some(Box::new(c) as Box<dyn MavConnection<MavMessage> + Send + Sync>)
+            }
+            None => None,
+        };
         Ok(Self {
             scenario,
             conn: Box::new(conn),
+            mocap_conn,
+            external: None,
+            external_count: 0,
             controller,
             options,
             ardupilot: false,
@@ -160,6 +182,7 @@ impl<'a> GroundStation<'a> {
                 mavlink_version: 3,
             }))?;
         }
+        self.poll_mocap();
         let m = match self.conn.try_recv() {
             Ok((_, m)) => m,
             Err(mavlink::error::MessageReadError::Io(e))
@@ -205,6 +228,44 @@ impl<'a> GroundStation<'a> {
             _ => {}
         }
         Ok(Some(m))
+    }
+
+    /// Take every pose waiting on the motion-capture link.
+    fn poll_mocap(&mut self) {
+        let Some(c) = self.mocap_conn.as_ref() else {
+            return;
+        };
+        while let Ok((_, m)) = c.try_recv() {
+            let pose = match m {
+                MavMessage::ATT_POS_MOCAP(a) => Some((
+                    Vector3::new(f64::from(a.x), f64::from(a.y), f64::from(a.z)),
+                    nalgebra::Quaternion::new(
+                        f64::from(a.q[0]),
+                        f64::from(a.q[1]),
+                        f64::from(a.q[2]),
+                        f64::from(a.q[3]),
+                    ),
+                )),
+                MavMessage::VISION_POSITION_ESTIMATE(v) => Some((
+                    Vector3::new(f64::from(v.x), f64::from(v.y), f64::from(v.z)),
+                    *UnitQuaternion::from_euler_angles(
+                        f64::from(v.roll),
+                        f64::from(v.pitch),
+                        f64::from(v.yaw),
+                    )
+                    .quaternion(),
+                )),
+                _ => None,
+            };
+            // A pose with a non-finite number or a zero quaternion is no capture at all.
+            if let Some((p, q)) = pose
+                && p.iter().chain(q.coords.iter()).all(|x| x.is_finite())
+                && q.norm() > 1e-6
+            {
+                self.external = Some((p, UnitQuaternion::from_quaternion(q)));
+                self.external_count += 1;
+            }
+        }
     }
 
     fn wait(
@@ -451,6 +512,7 @@ impl<'a> GroundStation<'a> {
         let mut cmd = [0.0f64; 4];
         let mut safety = false;
         let mut last_pose_t = f64::NEG_INFINITY;
+        let mut external_seen = self.external_count;
         let end = t0 + s.n_steps as f64 * dt;
         let wall_end = Instant::now()
             + Duration::from_secs_f64(self.options.step_timeout_s + s.n_steps as f64 * dt * 2.0);
@@ -466,7 +528,24 @@ impl<'a> GroundStation<'a> {
             last_pose_t = pose.t_s;
             // Motion capture in the loop's time (its dropout windows are the scenario's).
             let now = pose.t_s - t0;
-            tracker.offer(Pose { t_s: now, ..pose }, true);
+            if self.mocap_conn.is_some() {
+                // A capture system's pose, taken when it arrives (the vehicle's clock).
+                if self.external_count > external_seen
+                    && let Some((p, q)) = self.external
+                {
+                    external_seen = self.external_count;
+                    tracker.offer(
+                        Pose {
+                            t_s: now,
+                            p_ned: p,
+                            q_ned_from_frd: q,
+                        },
+                        false,
+                    );
+                }
+            } else {
+                tracker.offer(Pose { t_s: now, ..pose }, true);
+            }
             if let Some(m) = tracker.arrived(now, self.w_frd) {
                 meas = Some(m);
             }
