@@ -23,7 +23,8 @@ pub struct GroundstationArgs {
     /// Scenario file (TOML): identified vehicle, trc or dynamic_inversion controller,
     /// setpoints, injections, [sensor.mocap], duration of the outer loop.
     pub scenario: PathBuf,
-    /// The vehicle's link (`udpin:127.0.0.1:14550`: wait for a vehicle sending there).
+    /// The vehicle's link (`udpin:127.0.0.1:14550`: wait for a vehicle sending there;
+    /// `tcpout:HOST:PORT`, `serial:DEVICE:BAUD` for a telemetry radio).
     #[arg(long, value_name = "ADDR", default_value = "udpin:127.0.0.1:14550")]
     pub connect: String,
     /// Take-off altitude above home before the outer loop [m] (default: the

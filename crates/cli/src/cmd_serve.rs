@@ -38,7 +38,8 @@ pub struct ServeArgs {
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:9002", group = "link")]
     pub ardupilot_json: Option<String>,
     /// Be a MAVLink 2 vehicle for a ground station at ADDR (default
-    /// udpout:127.0.0.1:14550; also udpin:HOST:PORT, tcpin:HOST:PORT).
+    /// udpout:127.0.0.1:14550; also udpin:HOST:PORT, tcpin:HOST:PORT,
+    /// serial:DEVICE:BAUD).
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "udpout:127.0.0.1:14550", group = "link")]
     pub mavlink: Option<String>,
     /// Settings of --mavlink; `--speed` and `--home` also of --px4.
