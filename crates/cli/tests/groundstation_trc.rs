@@ -179,3 +179,42 @@ fn a_sweep_injected_on_the_pitch_channel_is_identified_from_the_ground_station_l
         }
     }
 }
+
+#[test]
+fn the_ground_station_flies_dynamic_inversion_and_goes_home() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, log, _) = fly("scenarios/seed001-groundstation-dyninv.toml", dir.path());
+    let (t, y, z, vy) = (log.col("t_loop"), log.col("y"), log.col("z"), log.col("vy"));
+    // The pilot's 0.5 m/s east from 2 s to 8 s: within 0.1 m/s of it from 4 s to 8 s.
+    for (t, v) in t.iter().zip(&vy) {
+        if *t > 4.0 && *t < 8.0 {
+            assert!((v - 0.5).abs() < 0.1, "east speed {v} m/s at {t} s");
+        }
+    }
+    // Position hold, then Go Home at 12 s from about 3 m east: the lightly damped
+    // return (seed 001 §5.3) overshoots home by less than a quarter of the distance
+    // and ends within 0.5 m of it.
+    let out = y
+        .iter()
+        .zip(&t)
+        .filter(|(_, t)| **t > 11.0 && **t < 12.0)
+        .map(|(y, _)| *y)
+        .fold(0.0f64, f64::max);
+    assert!(out > 2.5, "{out} m east before Go Home");
+    let under = y
+        .iter()
+        .zip(&t)
+        .filter(|(_, t)| **t > 12.0)
+        .map(|(y, _)| *y)
+        .fold(0.0f64, f64::min);
+    assert!(under > -0.25 * out, "overshoot {under} m past home");
+    assert!(
+        y.last().unwrap().abs() < 0.5,
+        "{} m from home at the end",
+        y.last().unwrap()
+    );
+    // Dynamic inversion holds the altitude: within 0.1 m of 1.5 m throughout.
+    for z in &z {
+        assert!((z + 1.5).abs() < 0.1, "altitude {} m", -z);
+    }
+}
