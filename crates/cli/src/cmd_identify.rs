@@ -16,7 +16,7 @@ use crate::identify_plots;
 use crate::identify_record::{Band, Record, RecordArgs, load, strip_log};
 
 /// Frequency-domain flags of `identify freq` and `identify tf`.
-#[derive(Debug, clap::Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub struct FreqArgs {
     #[command(flatten)]
     pub record: RecordArgs,
@@ -75,12 +75,17 @@ pub enum IdentifyCommand {
     /// given state-space structure; writes DIR/model.toml, prints the estimates with
     /// their standard deviations.
     Pem(crate::cmd_identify_ss::PemArgs),
+    /// Seed 001's structured attitude-command/attitude-hold longitudinal model (§3.2.1)
+    /// fitted to the θ/θ_cmd and u/θ_cmd responses by Tischler's J, with Cramér–Rao
+    /// bounds and insensitivities; writes DIR/model.toml and DIR/acah.csv.
+    Acah(crate::cmd_identify_acah::AcahArgs),
 }
 
 /// Run `rotorlab identify`.
 pub fn run(cmd: &IdentifyCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         IdentifyCommand::Freq(a) => run_freq(a),
+        IdentifyCommand::Acah(a) => crate::cmd_identify_acah::run(a),
         IdentifyCommand::Tf {
             freq,
             num,
@@ -114,7 +119,7 @@ pub fn check_out_dir(dir: &Path) -> anyhow::Result<()> {
 }
 
 /// Load, check and estimate; for a flight log the estimate must hold a coherent octave.
-fn estimate(a: &FreqArgs) -> anyhow::Result<(Record, FrfEstimate)> {
+pub(crate) fn estimate(a: &FreqArgs) -> anyhow::Result<(Record, FrfEstimate)> {
     check_out_dir(&a.out)?;
     if a.points < 2 {
         bail!("--points: at least 2, found {}", a.points);
@@ -155,7 +160,7 @@ fn estimate(a: &FreqArgs) -> anyhow::Result<(Record, FrfEstimate)> {
     Ok((rec, est))
 }
 
-fn print_band(est: &FrfEstimate) {
+pub(crate) fn print_band(est: &FrfEstimate) {
     match est.usable_band_rad_s {
         Some((lo, hi)) => println!(
             "usable band: {lo:.4}–{hi:.4} rad/s ({:.2} octaves, γ² ≥ 0.6)",

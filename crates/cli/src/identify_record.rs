@@ -13,7 +13,7 @@ use rotorlab_sysid::log_check::{
 use rotorlab_sysid::record::{RecordCheck, column, remove_trim, resample, resample_at};
 
 /// Flags shared by the commands that read a record.
-#[derive(Debug, clap::Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub struct RecordArgs {
     /// A CSV table (with a time column) or a PX4 flight log (`.ulg`).
     pub data: std::path::PathBuf,

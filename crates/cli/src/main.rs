@@ -18,6 +18,7 @@ mod cmd_design_dyninv;
 mod cmd_discretize;
 mod cmd_groundstation;
 mod cmd_identify;
+mod cmd_identify_acah;
 mod cmd_identify_phys;
 mod cmd_identify_ss;
 mod cmd_linearize;
