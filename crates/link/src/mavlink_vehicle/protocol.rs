@@ -278,6 +278,22 @@ impl Endpoint {
         }
     }
 
+    /// Handle every MAVLink frame in `bytes` (a datagram, or a chunk of a stream):
+    /// frames that do not parse — a wrong CRC, a truncated frame, an unknown message —
+    /// are skipped (the reader resynchronises on the next start byte); the effects of
+    /// the others, in order.
+    pub fn handle_bytes(&mut self, bytes: &[u8], now: &VehicleView) -> Vec<Effect> {
+        let mut reader = mavlink::MavlinkReader::new(bytes);
+        let mut out = Vec::new();
+        loop {
+            match reader.read_any_message::<MavMessage>() {
+                Ok((h, m)) => out.extend(self.handle(&h, &m, now)),
+                Err(mavlink::error::MessageReadError::Io(_)) => return out,
+                Err(_) => self.counters.ignored += 1,
+            }
+        }
+    }
+
     /// A request whose refusal is told by STATUSTEXT only (no command to ACK).
     fn request_quiet(&mut self, r: Request, now: &VehicleView) -> Vec<Effect> {
         match self.autopilot.request(r, now) {

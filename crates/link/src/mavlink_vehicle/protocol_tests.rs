@@ -198,6 +198,41 @@ fn commands_are_acked_and_bad_ones_refused_with_a_reason() {
 }
 
 #[test]
+fn a_datagram_of_frames_is_handled_in_order_and_bad_frames_are_skipped() {
+    let s = scenario();
+    let mut ep = endpoint(&s);
+    let mut bytes = Vec::new();
+    let arm = long(
+        MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    );
+    mavlink::write_v2_msg(&mut bytes, GCS, &arm).unwrap();
+    // A copy with one payload byte flipped: its CRC fails.
+    let mut bad = Vec::new();
+    mavlink::write_v2_msg(&mut bad, GCS, &arm).unwrap();
+    bad[12] ^= 0xff;
+    bytes.extend(&bad);
+    let nan = f32::NAN;
+    let takeoff = long(
+        MavCmd::MAV_CMD_NAV_TAKEOFF,
+        [0.0, 0.0, 0.0, nan, nan, nan, nan],
+    );
+    mavlink::write_v2_msg(&mut bytes, GCS, &takeoff).unwrap();
+    let e = ep.handle_bytes(&bytes, &ground());
+    let acks: Vec<MavResult> = sent(&e)
+        .into_iter()
+        .filter_map(|m| match m {
+            MavMessage::COMMAND_ACK(a) => Some(a.result),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(acks, vec![MavResult::MAV_RESULT_ACCEPTED; 2]);
+    assert_eq!(ep.autopilot.mode(), FlightMode::Takeoff);
+    // The corrupted frame never reaches the endpoint (the reader resynchronises past it).
+    assert_eq!(ep.counters.received, 2);
+}
+
+#[test]
 fn messages_for_another_system_are_ignored() {
     let s = scenario();
     let mut ep = endpoint(&s);
@@ -521,14 +556,7 @@ proptest! {
         let s = scenario();
         let mut ep = endpoint(&s);
         let g = ground();
-        let mut reader = mavlink::MavlinkReader::new(&bytes[..]);
-        for _ in 0..64 {
-            match reader.read_any_message::<MavMessage>() {
-                Ok((h, m)) => { ep.handle(&h, &m, &g); }
-                Err(mavlink::error::MessageReadError::Io(_)) => break,
-                Err(_) => {}
-            }
-        }
+        ep.handle_bytes(&bytes, &g);
         let _ = ep.autopilot.reference(&g, Some(0.0));
     }
 
