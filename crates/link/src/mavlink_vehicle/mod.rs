@@ -37,3 +37,6 @@ mod autopilot_tests;
 
 #[cfg(test)]
 mod protocol_tests;
+
+#[cfg(test)]
+mod protocol_props;
